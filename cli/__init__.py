@@ -1,0 +1,1 @@
+"""The nausicaa command line (typer): parse, call the library, print."""

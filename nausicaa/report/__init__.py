@@ -1,0 +1,1 @@
+"""The HTML report: one section per stage, from whatever artefacts exist."""
