@@ -110,6 +110,7 @@ class Pipeline:
         return [stage for stage in self.order if stage in affected and stage != name]
 
     def upstream(self, name: str) -> list[str]:
+        self.stage(name)
         needed: set[str] = set()
         frontier = [name]
         while frontier:

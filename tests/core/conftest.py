@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import sys
 import textwrap
 from pathlib import Path
 
@@ -64,6 +65,9 @@ def make_project(root: Path) -> Path:
 def project(tmp_path, monkeypatch) -> Path:
     root = make_project(tmp_path / "project")
     monkeypatch.setenv("NAUSICAA_PROJECT", str(root))
+    # Each test's project has its own copy of the toy tasks: import that one, not a cached one.
+    monkeypatch.delitem(sys.modules, "toy_tasks", raising=False)
+    monkeypatch.setattr(sys, "path", [str(root), *sys.path])
     return root
 
 
