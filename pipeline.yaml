@@ -13,17 +13,17 @@ stages:
     task: nausicaa.updraft.task:UpdraftFit
     params: params/updraft.yaml
     inputs: {measurements: measurements}
-    outputs: [surrogates.json, metrics.csv]
+    outputs: [surrogates.json, metrics.csv, search.csv, fields.npz, maps.png, errors.png, fluctuation.png]
   sizing:
     description: AeroSandbox sizing, multistart, uncertainty scenarios, sensitivities
     task: nausicaa.design.task:Sizing
     params: params/sizing.yaml
-    outputs: [design.json, multistart.csv, scenarios.csv, sensitivities.csv]
+    outputs: [design.json, comparison.csv, multistart.csv, candidates.csv, scenarios.csv, sensitivities.csv, robustness_map.png, three_view.png]
   airframe:
     description: as-built mass, CG, inertia and the 24-strip table
     task: nausicaa.airframe.task:Airframe
     params: params/airframe.yaml
-    outputs: [mass_properties.json, strips.json]
+    outputs: [mass_properties.json, strips.json, strips.png]
   throws:
     description: system-identification launch records (lab CSV folders, MCAP, or the virtual arena)
     task: nausicaa.lab.task:Throws

@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 from cli.progress import rich_progress
+from cli.twin import survey_command, throws_command, twin_app
 from nausicaa.core.artefact import load_artefact
 from nausicaa.core.errors import NausicaaError, StageNotImplemented
 from nausicaa.core.pipeline import Pipeline, find_root
@@ -27,6 +28,7 @@ app = typer.Typer(
 )
 pipeline_app = typer.Typer(help="Keep dvc.yaml generated from pipeline.yaml.", no_args_is_help=True)
 app.add_typer(pipeline_app, name="pipeline")
+app.add_typer(twin_app, name="twin")
 
 out = Console()
 err = Console(stderr=True)
@@ -153,6 +155,10 @@ def pipeline_check() -> None:
         err.print(f"[red]drift:[/red] {problem}")
         raise typer.Exit(1)
     err.print("dvc.yaml is in step with pipeline.yaml")
+
+
+twin_app.command("survey")(user_errors(survey_command))
+twin_app.command("throws")(user_errors(throws_command))
 
 
 def main() -> None:  # pragma: no cover - console entry for `python -m cli.main`

@@ -37,3 +37,13 @@ def sha256_source(folders: list[Path]) -> str:
             relative = file.relative_to(folder.parent).as_posix()
             digest.update(relative.encode() + b"\0" + sha256_file(file).encode() + b"\n")
     return digest.hexdigest()
+
+
+def sha256_tree(path: Path) -> str:
+    """Hash of a file, or of every file under a folder keyed by its relative path."""
+    if path.is_file():
+        return sha256_file(path)
+    digest = hashlib.sha256()
+    for file in sorted(p for p in path.rglob("*") if p.is_file()):
+        digest.update(file.relative_to(path).as_posix().encode() + b"\0" + sha256_file(file).encode() + b"\n")
+    return digest.hexdigest()

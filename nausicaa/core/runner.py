@@ -7,7 +7,7 @@ from typing import Any, Callable
 
 from nausicaa.core.artefact import Artefact, ArtefactWriter, Manifest, load_artefact, read_manifest, verify_files
 from nausicaa.core.errors import ArtefactError, NausicaaError, StageNotImplemented
-from nausicaa.core.hashing import sha256_json, sha256_source
+from nausicaa.core.hashing import sha256_json, sha256_source, sha256_tree
 from nausicaa.core.jsonable import to_jsonable
 from nausicaa.core.params import StageParams, load_params
 from nausicaa.core.pipeline import Pipeline
@@ -60,11 +60,14 @@ class Runner:
     def expected(self, stage: str, upstream_ids: dict[str, str]) -> Expected:
         params = self.params(stage)
         spec = self.pipeline.stage(stage)
+        inputs = {name: upstream_ids[upstream] for name, upstream in spec.inputs.items() if upstream in upstream_ids}
+        external = self.pipeline.task(stage).external_data(params, self.pipeline.root)
+        inputs.update({f"data:{name}": "sha256:" + sha256_tree(path) for name, path in external.items()})
         return Expected(
             params=params,
             params_sha256="sha256:" + sha256_json(params.model_dump(mode="json")),
             code_sha256="sha256:" + sha256_source(self.pipeline.code_paths(stage)),
-            inputs={name: upstream_ids[upstream] for name, upstream in spec.inputs.items() if upstream in upstream_ids},
+            inputs=inputs,
         )
 
     # -- status -----------------------------------------------------------------------------
@@ -91,6 +94,8 @@ class Runner:
         self, stage: str, manifest: Manifest, expected: Expected, known: dict[str, StageStatus]
     ) -> list[str]:
         reasons = self._own_reasons(manifest, expected)
+        reasons += [f"{name} changed" for name in expected.inputs if name.startswith("data:")
+                    and manifest.inputs.get(name) != expected.inputs[name]]
         for name, upstream in self.pipeline.stage(stage).inputs.items():
             upstream_status = known[upstream]
             if not upstream_status.fresh:

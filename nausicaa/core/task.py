@@ -98,6 +98,15 @@ class Task:
         raise NotImplementedError
 
     @classmethod
+    def external_data(cls, params: Any, root: Path) -> dict[str, Path]:
+        """Data read from outside the pipeline (a lab folder), by the name params give it.
+
+        Their content is hashed into the manifest's inputs, so the stage goes stale
+        when the data changes, not only when the path does.
+        """
+        return {}
+
+    @classmethod
     def qualname(cls) -> str:
         return f"{cls.__module__}:{cls.__qualname__}"
 

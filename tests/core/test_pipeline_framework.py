@@ -185,3 +185,17 @@ def test_a_json_output_that_breaks_its_schema_is_refused(project, monkeypatch):
     with pytest.raises(ArtefactError, match="counts.json does not match Counts"):
         runner_for(project).run("source", log=quiet)
     assert read_manifest(project / "artefacts/source") is None
+
+
+def test_a_stage_reading_lab_data_goes_stale_when_that_data_changes(project, monkeypatch, tmp_path):
+    import toy_tasks
+
+    data = tmp_path / "lab"
+    data.mkdir()
+    (data / "grid.csv").write_text("a,b\n1,2\n")
+    monkeypatch.setattr(toy_tasks.Independent, "external_data", classmethod(lambda cls, params, root: {"lab": data}))
+    build(project, "independent")
+    assert states(project)["independent"] == "up to date"
+    (data / "grid.csv").write_text("a,b\n1,3\n")
+    status = runner_for(project).status()["independent"]
+    assert status.state == "stale" and "data:lab changed" in status.reasons

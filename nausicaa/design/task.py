@@ -1,0 +1,177 @@
+"""Stage ``sizing``: the pipeline adapter of ``nausicaa.design.workflow.run_sizing``."""
+
+from __future__ import annotations
+
+import csv
+import html
+import math
+from typing import Any, ClassVar
+
+from nausicaa.core import Output, Task
+from nausicaa.design.figures import robustness_map, three_view
+from nausicaa.design.model import geometry_of
+from nausicaa.design.params import SizingParams
+from nausicaa.design.schema import MultistartRecord, RobustnessRecord, SelectedDesign
+from nausicaa.design.scenarios import alpha_margin_deg
+from nausicaa.design.tables import (
+    candidate_rows,
+    comparison_rows,
+    multistart_rows,
+    scenario_rows,
+    sensitivity_rows,
+    write_csv,
+)
+from nausicaa.design.thesis import compare
+from nausicaa.design.workflow import SizingOutcome, run_sizing
+
+FRAME = "AeroSandbox geometry axes: origin at the wing root leading edge on the boom centreline; x aft, y starboard, z up (m)"
+MODELLING_NOTES = [
+    "Aerodynamics: AeroSandbox AeroBuildup (NeuralFoil 'small', NACA 0002 sections); no wing downwash at the tail.",
+    "Tail arm l_t: wing root leading edge to tail leading edge; the boom runs from the nose station to the elevator hinge.",
+    "Level-flight sizing point: lift = weight, sink = V D / L.",
+    "Onboard items at the manufactured glider's stations (Tables E.23-E.24), body items shifted by onboard.body_station_shift_m.",
+    "Tip deflection: root-fixed cantilever halves under the wing pressure W/S times the local chord; EI from foam, spar and face tape.",
+    "Turn and roll entry at 4.0 m/s are reported, not constrained (the thesis' design misses its lateral-acceleration target).",
+]
+
+
+class Sizing(Task):
+    """Glider sizing with AeroSandbox: multistart IPOPT, 100 uncertainty scenarios, sensitivities."""
+
+    Params: ClassVar[type[SizingParams]] = SizingParams
+    inputs: ClassVar[dict[str, type[Task]]] = {}
+    outputs = (
+        Output("design.json", schema=SelectedDesign, description="the selected design (Tables 5.1, E.11-E.16)"),
+        Output("comparison.csv", description="ours beside the thesis, with relative differences and checks"),
+        Output("multistart.csv", description="every solve: start, status, audit, duplicate, retained"),
+        Output("candidates.csv", description="retained candidates in lexicographic order"),
+        Output("scenarios.csv", description="every scenario of every retained candidate"),
+        Output("sensitivities.csv", description="normalised local sensitivities (5.6), Table 5.2"),
+        Output("robustness_map.png", figure=True, description="scenario map of the selected candidate (Fig. 5.1)"),
+        Output("three_view.png", figure=True, description="three-view of the selected design"),
+    )
+
+    def run(self, params: SizingParams, inputs: dict, ctx) -> dict[str, Any]:
+        progress = lambda items, total, description: ctx.progress(items, total=total, description=description)  # noqa: E731
+        outcome = run_sizing(params, progress=progress, log=ctx.log)
+        selected = outcome.selected
+        comparison = compare(outcome.report, selected.tail_sink_mps, selected.feasible_fraction, {"feasible": feasibility_note(outcome)})
+
+        ctx.write_json("design.json", design_record(outcome))
+        write_csv(ctx.path("comparison.csv"), comparison_rows(comparison))
+        write_csv(ctx.path("multistart.csv"), multistart_rows(outcome))
+        write_csv(ctx.path("candidates.csv"), candidate_rows(outcome))
+        write_csv(ctx.path("scenarios.csv"), scenario_rows(outcome, params))
+        write_csv(ctx.path("sensitivities.csv"), sensitivity_rows(outcome))
+        ctx.save_figure("robustness_map.png", robustness_map(selected, outcome.report.outputs, outcome.report.z, params, outcome.audits))
+        report = outcome.report
+        geometry = geometry_of(list(report.z), params)
+        ctx.save_figure("three_view.png", three_view(geometry, report.mass.x_cg_m, report.trim.x_np_m, report.mass.z_cg_m))
+        for row in comparison:
+            if row.passes is False:
+                ctx.log(f"off the thesis: {row.symbol} ours {row.ours:.4g} vs {row.thesis:.4g} ({row.relative_difference:+.1%}): {row.note}")
+        return metrics(outcome)
+
+    @classmethod
+    def report_html(cls, artefact) -> str:
+        sections = [
+            ("Selected design beside the thesis (Tables 5.1, E.11–E.16)", "comparison.csv",
+             ["table", "quantity", "symbol", "unit", "thesis", "ours", "relative_difference", "check", "passes", "note"]),
+            ("Normalised sensitivities beside Table 5.2", "sensitivities.csv",
+             ["parameter", "output", "thesis", "sensitivity", "same_sign", "scheme", "step_m", "status"]),
+            ("Retained candidates, lexicographic order", "candidates.csv",
+             ["robust_rank", "start", "feasible_fraction", "tail_sink_mps", "objective", "span_projected_m", "chord_m",
+              "tail_arm_m", "htail_span_m", "vtail_height_m"]),
+        ]
+        return "\n".join(_html_table(title, artefact.file(name), columns) for title, name, columns in sections)
+
+
+def metrics(outcome: SizingOutcome) -> dict[str, float]:
+    r = outcome.report
+    return {
+        "span_projected_m": r.geometry.span_projected_m,
+        "chord_m": r.geometry.chord_m,
+        "tail_arm_m": r.geometry.tail_arm_m,
+        "htail_span_m": r.geometry.htail_span_m,
+        "vtail_height_m": r.geometry.vtail_height_m,
+        "mass_kg": r.mass.mass_g / 1000,
+        "wing_loading_Nm2": r.trim.wing_loading_Nm2,
+        "LD": r.trim.LD,
+        "static_margin": r.trim.static_margin,
+        "sink_mps": r.trim.sink_mps,
+        "alpha_trim_deg": r.trim.alpha_deg,
+        "CLa": r.stability.CLa,
+        "Cma": r.stability.Cma,
+        "Clb": r.stability.Clb,
+        "Cnb": r.stability.Cnb,
+        "Clp": r.stability.Clp,
+        "Cmq": r.stability.Cmq,
+        "feasible_fraction": outcome.selected.feasible_fraction,
+    }
+
+
+def design_record(outcome: SizingOutcome) -> SelectedDesign:
+    r, selected, ms = outcome.report, outcome.selected, outcome.multistart
+    feasible = [x for x in selected.results if x.feasible]
+    trimmed = [x for x in selected.results if x.trimmed]
+    failures: dict[str, int] = {}
+    for s in ms.solutions:
+        if not s.feasible:
+            key = s.status if not s.converged else "audit: " + s.audit[0]
+            failures[key] = failures.get(key, 0) + 1
+    return SelectedDesign(
+        frame=FRAME,
+        decision_vector=r.decision_vector,
+        geometry=r.geometry,
+        mass=r.mass,
+        trim=r.trim,
+        stability=r.stability,
+        structure=r.structure,
+        objective=r.objective,
+        turn=r.turn,
+        robustness=RobustnessRecord(
+            candidate_start=selected.candidate,
+            n_scenarios=len(selected.results),
+            n_feasible=len(feasible),
+            feasible_fraction=selected.feasible_fraction,
+            tail_sink_mps=selected.tail_sink_mps if feasible else -1.0,
+            worst_sink_mps=max((x.metric("sink_mps") for x in feasible), default=-1.0),
+            min_alpha_margin_deg=min((alpha_margin_deg(x.outputs, outcome.params.robustness) for x in trimmed), default=-1.0),
+            min_static_margin=min((x.metric("static_margin") for x in trimmed), default=-1.0),
+        ),
+        multistart=MultistartRecord(
+            n_starts=len(ms.solutions),
+            n_converged=sum(s.converged for s in ms.solutions),
+            n_feasible=sum(s.feasible for s in ms.solutions),
+            n_unique=sum(s.feasible for s in ms.solutions) - len(ms.duplicate_of),
+            n_retained=len(ms.retained),
+            failures=failures,
+        ),
+        modelling_notes=MODELLING_NOTES,
+    )
+
+
+def feasibility_note(outcome: SizingOutcome) -> str:
+    counts = outcome.failure_counts()
+    if not counts:
+        return ""
+    parts = ", ".join(f"{reason} ({count})" for reason, count in sorted(counts.items(), key=lambda kv: -kv[1]))
+    return f"Scenarios fail on: {parts}. Feasibility uses flight limits (nausicaa/design/scenarios.py)."
+
+
+def _html_table(title: str, path, columns: list[str]) -> str:
+    with open(path, newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(c, row.get(c, '')))}</td>" for c in columns) + "</tr>" for row in rows)
+    return f"<h3>{html.escape(title)}</h3>\n<table class='nausicaa'><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _fmt(column: str, text: str) -> str:
+    try:
+        value = float(text)
+    except ValueError:
+        return text
+    if math.isnan(value):
+        return ""
+    return f"{value:+.1%}" if column == "relative_difference" else f"{value:.4g}"

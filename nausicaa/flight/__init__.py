@@ -1,0 +1,1 @@
+"""In flight: the state estimator, the runtime loop, bundles and flight logs (throw records)."""
