@@ -34,7 +34,7 @@ stages:
     task: nausicaa.sysid.task:SystemIdentification
     params: params/sysid.yaml
     inputs: {airframe: airframe, throws: throws}
-    outputs: [plant.json, candidates.csv, heldout.csv]
+    outputs: [plant.json, calibration.json, candidates.csv, heldout.csv, replay_overlay.png]
   discover:
     description: residuals traced to named missing effects, refit, before/after errors
     task: nausicaa.discovery.task:Discover

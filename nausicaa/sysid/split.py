@@ -32,3 +32,11 @@ def stratified_split(groups: Sequence[str], heldout_fraction: float, seed: int) 
     heldout_set = set(heldout)
     train = np.array([i for i in range(len(groups)) if i not in heldout_set], dtype=int)
     return train, np.array(sorted(heldout_set), dtype=int)
+
+
+def with_fallback(fine: Sequence[str], coarse: Sequence[str]) -> list[str]:
+    """Each record's fine group (surface x magnitude) where it has a partner there, else its coarse one (surface)."""
+    counts: dict[str, int] = defaultdict(int)
+    for group in fine:
+        counts[group] += 1
+    return [f if counts[f] > 1 else c for f, c in zip(fine, coarse)]

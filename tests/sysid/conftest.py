@@ -1,0 +1,45 @@
+"""Twin launches with known truth, and the thesis lab's real calibration launches."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from nausicaa.flight.records import ThrowRecord, read_throws
+from nausicaa.twin.airframe import thesis_glider
+from nausicaa.twin.glider import TruthGlider
+from nausicaa.twin.launches import ThrowCampaign, fly_campaign
+
+REPO = Path(__file__).resolve().parents[2]
+
+# Planted truth, expressed as the calibrated parameter it should move (prior + effect).
+PLANTED = {"pitch_moment_bias": 0.02, "cn_beta_error": 0.02, "rudder_effectiveness_scale": 0.7}
+
+
+def thesis_data() -> Path:
+    return Path(os.environ.get("NAUSICAA_THESIS_DATA", REPO.parent / "shared" / "data" / "thesis")).resolve()
+
+
+@pytest.fixture(scope="session")
+def real_calibration_records() -> list:
+    folder = thesis_data() / "cal"
+    if not folder.is_dir():
+        pytest.skip(f"thesis data not found at {folder} (set NAUSICAA_THESIS_DATA)")
+    return [r for r in read_throws(folder) if isinstance(r, ThrowRecord)]
+
+
+@pytest.fixture(scope="session")
+def twin_records() -> list[ThrowRecord]:
+    blocks = {
+        "n30": {"axis": "neutral", "throws": 20},
+        "pr30": {"axis": "rudder", "amplitudes": [-0.4, 0.4], "throws": 8},
+    }
+    campaign = ThrowCampaign.exact(blocks=blocks, glider=TruthGlider(effects=PLANTED))
+    return [r for r in fly_campaign(campaign, seed=3) if isinstance(r, ThrowRecord)]
+
+
+@pytest.fixture(scope="session")
+def prior_plant():
+    return thesis_glider()
