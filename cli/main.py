@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 from cli.progress import rich_progress
+from cli.replay import replay_command
 from cli.twin import survey_command, throws_command, twin_app
 from nausicaa.core.artefact import load_artefact
 from nausicaa.core.errors import NausicaaError, StageNotImplemented
@@ -31,7 +32,7 @@ app.add_typer(pipeline_app, name="pipeline")
 app.add_typer(twin_app, name="twin")
 
 out = Console()
-err = Console(stderr=True)
+err = Console(stderr=True, soft_wrap=True)
 
 PROFILE_HELP = "Scale of the run: thesis (full) or smoke (minutes). Default: $NAUSICAA_PROFILE or thesis."
 
@@ -157,6 +158,7 @@ def pipeline_check() -> None:
     err.print("dvc.yaml is in step with pipeline.yaml")
 
 
+app.command("replay")(user_errors(replay_command))
 twin_app.command("survey")(user_errors(survey_command))
 twin_app.command("throws")(user_errors(throws_command))
 

@@ -2,24 +2,13 @@
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import pytest
 
 from nausicaa.flight.records import ThrowRecord, read_throws
 from nausicaa.twin.airframe import thesis_glider
 from nausicaa.twin.glider import TruthGlider
 from nausicaa.twin.launches import ThrowCampaign, fly_campaign
-
-REPO = Path(__file__).resolve().parents[2]
-
-# Planted truth, expressed as the calibrated parameter it should move (prior + effect).
-PLANTED = {"pitch_moment_bias": 0.02, "cn_beta_error": 0.02, "rudder_effectiveness_scale": 0.7}
-
-
-def thesis_data() -> Path:
-    return Path(os.environ.get("NAUSICAA_THESIS_DATA", REPO.parent / "shared" / "data" / "thesis")).resolve()
+from sysid_support import PLANTED, thesis_data
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ from nausicaa.sysid.calibrate import Calibrator, CalibrationSettings, Candidate,
 from nausicaa.sysid.metrics import THESIS_TABLE_F8
 from nausicaa.sysid.parameters import by_name, thesis_parameters
 
-from conftest import PLANTED  # noqa: E402  (tests/sysid is on sys.path)
+from sysid_support import PLANTED
 
 SETTINGS = CalibrationSettings(
     lateral_candidates=[["Cl_beta_attached", "Cn_beta_attached"], ["Cl_p_hat_attached", "Cn_r_hat_attached"]],
@@ -106,7 +106,7 @@ def test_the_real_thesis_launches_calibrate_and_report_table_f8(real_calibration
     from nausicaa.airframe.surfaces import strip_table
     from nausicaa.core.params import load_params
     from nausicaa.dynamics.plant import PlantParams
-    from conftest import REPO
+    from sysid_support import REPO
 
     params = load_params(AirframeParams, REPO / "params/airframe.yaml")
     mass = mass_properties(params.components)
