@@ -67,7 +67,10 @@ def run_stage(profile: str, out: Path) -> tuple[float, float, dict]:
         yield from items
         print(f"    {description}: done at {time.perf_counter() - start_wall:.0f} s", flush=True)
 
-    metrics = UpdraftFit().run(params, {"measurements": Folder(source)}, RunContext("updraft", out, profile, progress))
+    ctx = RunContext(stage="updraft", out_dir=out, profile=profile, progress_factory=progress)
+    metrics = UpdraftFit().run(params, {"measurements": Folder(source)}, ctx)
+    for line in ctx.log_lines:
+        print(f"    {line}")
     return time.perf_counter() - start_wall, cpu_seconds() - start_cpu, metrics
 
 

@@ -121,9 +121,9 @@ sensitivity:                 # Algorithm E.3
   output_floor: 1.0e-6
 
 profiles:
-  smoke:
-    solver: {n_starts: 2, n_keep: 1}
+  smoke:                     # one start, four scenarios, a two-step ladder: the whole stage in under a minute
+    solver: {n_starts: 1, n_keep: 1}
     robustness:
-      n_scenarios: 8
-      families: {mild: 2, harsh: 2, gust: 2, compound: 2}
-    sensitivity: {relative_steps: [0.02, 0.01, 0.005]}
+      n_scenarios: 4
+      families: {mild: 1, harsh: 1, gust: 1, compound: 1}
+    sensitivity: {relative_steps: [0.02, 0.01]}

@@ -30,7 +30,7 @@ gp:
   kernels: [matern32, matern52, rbf, rq]
   alpha_scales: [1.0, 1.2]
   holdout_planes: 3
-  cv_folds: 1
+  cv_folds: 3
   cv_n_starts: 1
   n_starts: 2
   max_iter: 100

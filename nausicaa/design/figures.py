@@ -62,26 +62,30 @@ def robustness_map(audit: RobustAudit, nominal: dict[str, float], nominal_z, par
         f"tail sink {audit.tail_sink_mps:.3f} m/s"
     )
 
-    scaled = changes / numpy.maximum(numpy.nanmax(numpy.abs(changes), axis=1, keepdims=True), 1e-12)
+    finite = numpy.where(numpy.isfinite(changes), numpy.abs(changes), 0.0)
+    extremes = finite.max(axis=1) if finite.size else numpy.zeros(len(MAP_ROWS))
+    scaled = changes / numpy.maximum(extremes[:, None], 1e-12)
     image = heat.imshow(scaled, aspect="auto", cmap="RdBu_r", vmin=-1, vmax=1, interpolation="nearest")
     for (row, col), value in numpy.ndenumerate(changes):
         if numpy.isnan(value):
             heat.add_patch(Rectangle((col - 0.5, row - 0.5), 1, 1, facecolor="0.6", edgecolor="none"))
-    heat.set_yticks(range(len(MAP_ROWS)), [label for _, label, _ in MAP_ROWS])
+    heat.set_yticks(range(len(MAP_ROWS)), [f"{label}\n(row max ±{extreme:.3g})" for (_, label, _), extreme in zip(MAP_ROWS, extremes)], fontsize=8)
     bounds = [0] + list(numpy.cumsum([families.count(f) for f in FAMILIES]))
+    centres, names = [], []
     for start, stop, family in zip(bounds[:-1], bounds[1:], FAMILIES):
         if stop > start:
             heat.axvline(start - 0.5, color="k", lw=1.0)
-            heat.text((start + stop - 1) / 2, len(MAP_ROWS) - 0.4, family, ha="center", va="top", fontsize=9)
-    for row in range(len(MAP_ROWS)):
-        extreme = numpy.nanmax(numpy.abs(changes[row])) if numpy.any(numpy.isfinite(changes[row])) else 0.0
-        heat.text(n - 0.4, row, f" ±{extreme:.3g}", va="center", fontsize=8)
-    heat.set_xlabel("scenario (grouped by family: manufacturing mild / harsh, updraft gust, compound)")
-    fig.colorbar(image, ax=heat, fraction=0.03, pad=0.09, label="change / row maximum")
+            centres.append((start + stop - 1) / 2)
+            names.append(f"{family} ({stop - start})")
+    heat.set_xticks(centres, names)
+    heat.set_xlabel("scenarios by family: manufacturing mild / harsh, updraft gust, compound (grey: no trim)")
+    fig.colorbar(image, ax=heat, fraction=0.03, pad=0.02, label="change / row maximum")
 
     order = list(range(len(audits)))
     ranking.barh(order, [a.feasible_fraction for a in audits], color=["#2c3e50" if a is audit else "#95a5a6" for a in audits])
-    ranking.set_yticks(order, [f"start {a.candidate}\n{a.tail_sink_mps:.3f} m/s" for a in audits], fontsize=7)
+    ranking.set_yticks(order, [f"start {a.candidate}" for a in audits], fontsize=8)
+    for k, a in enumerate(audits):
+        ranking.text(0.02, k, f"tail {a.tail_sink_mps:.3f} m/s", va="center", color="white", fontsize=7)
     ranking.invert_yaxis()
     ranking.set_xlim(0, 1.05)
     ranking.set_xlabel("feasible fraction")

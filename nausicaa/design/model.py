@@ -198,6 +198,11 @@ class SizingModel:
         function = casadi.Function("sizing_model", [z, w], [casadi.vertcat(*[outputs[n] for n in names])], ["z", "w"], ["y"])
         return function, names
 
+    def serves(self, params: SizingParams) -> bool:
+        """True when params differ from the model's only in solver, scenario or sensitivity settings."""
+        workflow_only = {"solver": params.solver, "robustness": params.robustness, "sensitivity": params.sensitivity}
+        return self.params.model_copy(update=workflow_only) == params
+
     @property
     def function(self) -> casadi.Function:
         return self._traced[0]

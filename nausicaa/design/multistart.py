@@ -12,12 +12,19 @@ from nausicaa.design.sizing import Solution, SizingProblem, variable_bounds
 
 
 def initial_guesses(params: SizingParams) -> numpy.ndarray:
-    """n_starts points drawn uniformly inside the Table E.1 bounds (seeded)."""
+    """n_starts points drawn uniformly inside the Table E.1 bounds (seeded), control surfaces neutral.
+
+    Random surface deflections only cost IPOPT iterations: the lateral trims are zero by symmetry and
+    the elevator trim follows the geometry, while geometry and angle of attack are what separate the
+    local optima.
+    """
     rng = numpy.random.default_rng(params.solver.seed)
     bounds = variable_bounds(params)
     lower = numpy.array([b.lower for b in bounds])
     upper = numpy.array([b.upper for b in bounds])
-    return lower + rng.random((params.solver.n_starts, len(bounds))) * (upper - lower)
+    guesses = lower + rng.random((params.solver.n_starts, len(bounds))) * (upper - lower)
+    guesses[:, 1:4] = numpy.clip(0.0, lower[1:4], upper[1:4])
+    return guesses
 
 
 def same_geometry(a: numpy.ndarray, b: numpy.ndarray, tolerance_m: tuple[float, float, float]) -> bool:

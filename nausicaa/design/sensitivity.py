@@ -104,7 +104,10 @@ def _select_step(q, name, p, q0, steps, perturbed, scheme, settings) -> Sensitiv
             truncation = math.inf
         roundoff = settings.relative_noise * max(abs(q0), settings.output_floor) / h
         errors.append(truncation + roundoff)
-    best = int(numpy.argmin(errors))
+    usable = [i for i, d in enumerate(estimates) if math.isfinite(d)]
+    if not usable:
+        return SensitivityEntry(q, name, math.nan, math.nan, math.nan, scheme, math.inf, "unresolved")
+    best = min(usable, key=lambda i: errors[i])
     error = errors[best] * abs(norm)
     value = estimates[best] * norm
     stable = math.isfinite(error) and error <= max(0.05 * abs(value), 1e-3)

@@ -9,6 +9,7 @@ re-evaluates the model at the returned point and lists each violated requirement
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,7 +17,7 @@ import aerosandbox as asb
 import numpy
 
 from nausicaa.design.model import DESIGN_VARIABLES, NOMINAL, SizingModel
-from nausicaa.design.params import Interval, SizingParams
+from nausicaa.design.params import Interval, SizingParams, Solver
 
 
 def variable_bounds(params: SizingParams) -> list[Interval]:
@@ -94,9 +95,10 @@ class Solution:
 class SizingProblem:
     """The NLP of (5.5) stated once, solvable from many starting points."""
 
-    def __init__(self, model: SizingModel, perturbation: numpy.ndarray = NOMINAL):
+    def __init__(self, model: SizingModel, perturbation: numpy.ndarray = NOMINAL, solver: Solver | None = None):
         self.model = model
         self.params = model.params
+        self.solver = solver or model.params.solver
         self.perturbation = numpy.asarray(perturbation, float)
         self.bounds = variable_bounds(self.params)
         self.opti = asb.Opti()
@@ -107,7 +109,11 @@ class SizingProblem:
         ]
         z = casadi_vector(self.variables)
         outputs = model.symbolic(z, self.perturbation)
-        self.opti.minimize(outputs["J"])
+        # Epigraph form: minimise a bound on J. IPOPT then differentiates the model once per
+        # iteration (with the constraints) instead of twice.
+        self.objective = self.opti.variable(init_guess=2.0, scale=1.0)
+        self.opti.subject_to(outputs["J"] <= self.objective)
+        self.opti.minimize(self.objective)
         for value, lower, upper, scale in requirements(outputs, self.params).values():
             if numpy.isfinite(lower):
                 self.opti.subject_to(value / scale >= lower / scale)
@@ -117,15 +123,18 @@ class SizingProblem:
     def solve(self, initial: numpy.ndarray, start: int = 0, max_iterations: int | None = None) -> Solution:
         for variable, value in zip(self.variables, initial):
             self.opti.set_initial(variable, float(value))
-        solver = self.params.solver
+        solver = self.solver
         began = time.perf_counter()
         try:
-            solution = self.opti.solve(
-                verbose=False,
-                max_iter=max_iterations or solver.max_iterations,
-                behavior_on_failure="return_last",
-                options={"ipopt.hessian_approximation": solver.hessian, "ipopt.print_level": 0, "print_time": False},
-            )
+            with warnings.catch_warnings():
+                # A failed solve is recorded in the Solution (status, audit); AeroSandbox's warning would only repeat it.
+                warnings.filterwarnings("ignore", message="Optimization failed")
+                solution = self.opti.solve(
+                    verbose=False,
+                    max_iter=max_iterations or solver.max_iterations,
+                    behavior_on_failure="return_last",
+                    options={"ipopt.hessian_approximation": solver.hessian, "ipopt.print_level": 0, "print_time": False},
+                )
             z = numpy.array([float(solution(v)) for v in self.variables])
             stats = self.opti.stats()
             status, iterations = str(stats.get("return_status", "unknown")), int(stats.get("iter_count", -1))

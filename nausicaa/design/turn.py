@@ -41,15 +41,14 @@ class TurnCheck:
 
 
 def roll_entry_bank(p_ss: float, tau: float, ramp_time: float, entry_time: float, steps: int = 2000) -> float:
-    """Bank angle (rad) after entry_time for a ramped aileron and a first-order roll mode (exact per step)."""
+    """Bank angle (rad) after entry_time: aileron ramp (held per step), first-order roll mode integrated exactly."""
     dt = entry_time / steps
     decay = math.exp(-dt / tau)
     p = phi = 0.0
     for k in range(steps):
         command = p_ss * min(1.0, (k + 0.5) * dt / ramp_time) if ramp_time > 0 else p_ss
-        p_next = command + (p - command) * decay
-        phi += 0.5 * (p + p_next) * dt
-        p = p_next
+        phi += command * dt + (p - command) * tau * (1 - decay)
+        p = command + (p - command) * decay
     return phi
 
 

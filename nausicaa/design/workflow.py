@@ -45,10 +45,17 @@ class SizingOutcome:
         return dict(Counter(f for r in self.selected.results for f in r.failures))
 
 
-def run_sizing(params: SizingParams, progress: Progress | None = None, log: Callable[[str], None] = lambda _: None) -> SizingOutcome:
+def run_sizing(
+    params: SizingParams,
+    progress: Progress | None = None,
+    log: Callable[[str], None] = lambda _: None,
+    model: SizingModel | None = None,
+) -> SizingOutcome:
+    """Algorithms E.1–E.3 end to end; pass ``model`` to reuse an already traced model of the same params."""
     bar = (lambda description: (lambda items, total: progress(items, total, description))) if progress else (lambda _: None)
-    model = SizingModel(params)
-    problem = SizingProblem(model)
+    if model is None or not model.serves(params):
+        model = SizingModel(params)
+    problem = SizingProblem(model, solver=params.solver)
 
     solutions = solve_all(problem, initial_guesses(params), bar("multistart solves"))
     multistart = select_candidates(solutions, params)

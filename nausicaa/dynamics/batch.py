@@ -60,7 +60,7 @@ def loads(states, wind, scalars, strips, terms, plant_of, active, out):
     for k in range(active.shape[0]):
         n = active[k]
         p = plant_of[n]
-        values = kernel.aero_loads(states[n], wind[n], scalars[p], strips[p], terms[p])
+        values = kernel.aero_loads(states[n], kernel.attitude_trig(states[n]), wind[n], scalars[p], strips[p], terms[p])
         for j in range(6):
             out[n, j] = values[j]
 

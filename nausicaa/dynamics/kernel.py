@@ -11,7 +11,7 @@ so that:
 
 For the CasADi trace to work the code below branches only on data (array shapes,
 plant constants), never on the state, and uses only the names re-bound there:
-``sin, cos, tan, atan2, sqrt, exp, fmin, fmax, needed`` and ``abs``. The one
+``sin, cos, atan2, sqrt, exp, fmin, fmax, needed`` and ``abs``. The one
 exception is ``if needed(condition):``, which skips work whose result is multiplied
 by zero (post-stall terms in attached flow): compiled, it tests the condition; traced,
 ``needed`` is always true, so the symbolic model is the complete expression.
@@ -29,7 +29,7 @@ Inputs of :func:`derivative` for one rollout:
 
 from __future__ import annotations
 
-from math import atan2, cos, exp, sin, sqrt, tan
+from math import atan2, cos, exp, sin, sqrt
 
 from numba.extending import register_jitable
 
@@ -78,11 +78,14 @@ def smoothstep(value, lo, hi):
 
 
 @register_jitable
-def body_to_arena_dcm(phi, theta, psi):
+def attitude_trig(x):
+    """(sin, cos) of roll, pitch and yaw: computed once per evaluation, shared by the aerodynamics and the rigid body."""
+    return sin(x[3]), cos(x[3]), sin(x[4]), cos(x[4]), sin(x[5]), cos(x[5])
+
+
+@register_jitable
+def body_to_arena_dcm(sf, cf, st, ct, sp, cp):
     """C_wb of eq. B.10 (body FRD to the z-down arena axes), row by row."""
-    sf, cf = sin(phi), cos(phi)
-    st, ct = sin(theta), cos(theta)
-    sp, cp = sin(psi), cos(psi)
     return (
         ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
         ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
@@ -98,15 +101,12 @@ def wind_to_body(c11, c12, c13, c21, c22, c23, c31, c32, c33, wx, wy, wz):
 
 
 @register_jitable
-def rigid_body(x, fx, fy, fz, mx, my, mz, mass, ixx, iyy, izz, ixz, g):
+def rigid_body(x, trig, fx, fy, fz, mx, my, mz, mass, ixx, iyy, izz, ixz, g):
     """Eqs. F.1–F.5: rates of the 12 rigid-body states under aerodynamic force and moment (body axes)."""
-    phi, theta, psi = x[3], x[4], x[5]
     u, v, w = x[6], x[7], x[8]
     p, q, r = x[9], x[10], x[11]
-    sf, cf = sin(phi), cos(phi)
-    st, ct = sin(theta), cos(theta)
-    sp, cp = sin(psi), cos(psi)
-    tt = tan(theta)
+    sf, cf, st, ct, sp, cp = trig
+    tt = st / ct
     xd = u * ct * cp + v * (sf * st * cp - cf * sp) + w * (cf * st * cp + sf * sp)
     yd = u * ct * sp + v * (sf * st * sp + cf * cp) + w * (cf * st * sp - sf * cp)
     zd = u * st - v * sf * ct - w * cf * ct
@@ -226,9 +226,9 @@ def strip_loads(x, c11, c12, c13, c21, c22, c23, c31, c32, c33, wind, scal, stri
 
 
 @register_jitable
-def aero_loads(x, wind, scal, strips, terms):
+def aero_loads(x, trig, wind, scal, strips, terms):
     """Total aerodynamic force and moment in body axes: strips + fuselage drag + residuals (eqs. 6.15–6.16)."""
-    c11, c12, c13, c21, c22, c23, c31, c32, c33 = body_to_arena_dcm(x[3], x[4], x[5])
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = body_to_arena_dcm(*trig)
     cg = wind.shape[0] - 1
     wbx, wby, wbz = wind_to_body(c11, c12, c13, c21, c22, c23, c31, c32, c33, wind[cg, 0], wind[cg, 1], wind[cg, 2])
     ua, va, wa = x[6] - wbx, x[7] - wby, x[8] - wbz
@@ -291,9 +291,10 @@ def aero_loads(x, wind, scal, strips, terms):
 @register_jitable
 def derivative(x, dcmd, wind, scal, strips, terms, extra):
     """dx/dt of the 15-state model for one rollout."""
-    fx, fy, fz, mx, my, mz = aero_loads(x, wind, scal, strips, terms)
-    rates = rigid_body(x, fx + extra[0], fy + extra[1], fz + extra[2], mx + extra[3], my + extra[4], mz + extra[5],
-                       scal[P_MASS], scal[P_IXX], scal[P_IYY], scal[P_IZZ], scal[P_IXZ], scal[P_G])
+    trig = attitude_trig(x)
+    fx, fy, fz, mx, my, mz = aero_loads(x, trig, wind, scal, strips, terms)
+    rates = rigid_body(x, trig, fx + extra[0], fy + extra[1], fz + extra[2], mx + extra[3], my + extra[4],
+                       mz + extra[5], scal[P_MASS], scal[P_IXX], scal[P_IYY], scal[P_IZZ], scal[P_IXZ], scal[P_G])
     return rates + (
         (dcmd[0] - x[12]) / scal[P_TAU],
         (dcmd[1] - x[13]) / scal[P_TAU + 1],
@@ -304,7 +305,7 @@ def derivative(x, dcmd, wind, scal, strips, terms, extra):
 @register_jitable
 def strip_centres(x, strips, at_cg_only, out):
     """Arena-frame positions of every strip centre and, in the last row, the CG (eq. 6.10)."""
-    c11, c12, c13, c21, c22, c23, c31, c32, c33 = body_to_arena_dcm(x[3], x[4], x[5])
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = body_to_arena_dcm(*attitude_trig(x))
     n = strips.shape[0]
     for i in range(n):
         if at_cg_only:

@@ -62,7 +62,7 @@ def casadi_kernel() -> types.SimpleNamespace:
     """The kernel's functions re-bound to CasADi (SX) arithmetic."""
     import casadi
 
-    symbolic = dict(sin=casadi.sin, cos=casadi.cos, tan=casadi.tan, atan2=casadi.atan2, sqrt=casadi.sqrt,
+    symbolic = dict(sin=casadi.sin, cos=casadi.cos, atan2=casadi.atan2, sqrt=casadi.sqrt,
                     exp=casadi.exp, fmin=casadi.fmin, fmax=casadi.fmax, needed=lambda condition: True)
     namespace = dict(vars(K))
     functions = {

@@ -61,17 +61,17 @@ class Strip(BaseModel):
     model_config = _FROZEN
 
     surface: str
-    position_m: Vec3
+    position_m: Vec3 = Field(description="strip centre (quarter chord), body axes from the CG")
     area_m2: float = Field(ge=0.0)
     chord_m: float = Field(gt=0.0)
-    span_direction: Vec3
-    normal: Vec3
-    aspect_ratio: float = Field(gt=0.0)
-    alpha0_rad: float
+    span_direction: Vec3 = Field(description="unit, pointing outboard")
+    normal: Vec3 = Field(description="unit, out of the lifting side; positive alpha is flow from that side")
+    aspect_ratio: float = Field(gt=0.0, description="of the strip's surface, sets a_i = 2 pi AR / (AR + 2)")
+    alpha0_rad: float = Field(description="zero-lift offset of eq. F.11: alpha_eff = alpha - alpha0 + incidence")
     cd0: float = Field(ge=0.0)
     oswald_e: float = Field(gt=0.0)
-    control: Vec3 = (0.0, 0.0, 0.0)  # effectiveness vector m_i: aileron, elevator, rudder
-    flap_scale: float = Field(0.0, ge=0.0, le=1.0)  # lambda_i
+    control: Vec3 = Field((0.0, 0.0, 0.0), description="effectiveness vector m_i: aileron, elevator, rudder")
+    flap_scale: float = Field(0.0, ge=0.0, le=1.0, description="lambda_i, local incidence per rad of surface")
 
     @field_validator("span_direction", "normal")
     @classmethod

@@ -85,3 +85,11 @@ def test_timing_accepts_one_time_constant_for_all_surfaces():
     assert TimingParams(actuator_tau_s=0.08).actuator_tau_s == (0.08, 0.08, 0.08)
     with pytest.raises(ValueError, match="actuator_tau_s must be positive"):
         TimingParams(actuator_tau_s=(0.05, 0.0, 0.05))
+
+
+def test_a_plant_with_effects_round_trips_through_json(plant):
+    calibrated = plant.with_effects({"name": "aileron_neutral_offset", "value": 0.026},
+                                    {"name": "residual_coefficient", "target": "Cn", "feature": "r_hat", "value": -0.01})
+    again = PlantParams.model_validate_json(calibrated.model_dump_json())
+    assert again == calibrated
+    assert [e.name for e in again.bound_effects()] == ["aileron_neutral_offset", "residual_coefficient"]

@@ -9,10 +9,11 @@ import pytest
 
 from updraft_helpers import THESIS_SETTINGS
 
-from nausicaa.updraft.fit import fit_layouts
+from nausicaa.updraft.fit import fit_layouts, pool_map
 from nausicaa.updraft.measurements import Measurements, read_thesis_updraft
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
+
 
 @pytest.fixture(scope="session")
 def thesis_updraft_dir() -> Path:
@@ -31,5 +32,8 @@ def thesis_measurements(thesis_updraft_dir) -> Measurements:
 
 @pytest.fixture(scope="session")
 def thesis_fits(thesis_measurements):
-    """Both thesis layouts fitted once with the thesis' own choices among the candidates."""
-    return fit_layouts(thesis_measurements, THESIS_SETTINGS)
+    """Both thesis layouts fitted once, each with the thesis' own choices (see updraft_helpers)."""
+    fits = {}
+    for layout, config in THESIS_SETTINGS.items():
+        fits.update(fit_layouts(thesis_measurements.for_layout(layout), config, pool_map(2)))
+    return fits

@@ -1,15 +1,20 @@
 """The issue's acceptance on the real thesis grids: Table 4.1 ordering and the 1.10x bound.
 
-The fits use the thesis' own choices among the candidates (conftest THESIS_SETTINGS);
-tests/updraft/test_task.py runs the whole stage with params/updraft.yaml (slow).
+Table 4.1 was produced with the thesis' selected settings, so these fits use them
+(updraft_helpers.THESIS_SETTINGS); tests/updraft/test_task.py runs the whole stage,
+search included, with params/updraft.yaml (slow).
 
-Four fans miss two of the must-hold claims; the tests say so (strict xfail, so they
-flag the day they pass): the axisymmetric plume's WRMSE is 0.61 against the thesis'
-0.419 (a linear-loss fit, which minimises each plane's weighted squared error,
-reaches 0.58 at best, so the thesis' plume differs from eq. 4.7 without the ring in
-some unstated way), and the GP's WRMSE (0.33) is above the harmonic model's (0.325)
-where the thesis reports 0.241: on our harmonic residuals the marginal likelihood
-puts most of the residual into white noise.
+Four fans miss the bound and, on WRMSE, the ordering; the tests say so (strict xfail,
+so they flag the day they pass):
+- the axisymmetric plume's WRMSE is 0.61 against the thesis' 0.419 (1.45x) at the
+  same SAE (512 vs 509). A linear-loss fit, which minimises each plane's weighted
+  squared error and so the WRMSE itself, reaches 0.58 at best: the thesis' plume must
+  differ from eq. 4.7 without ring and harmonics in some way the text does not state;
+- the GP reaches SAE 354 and WRMSE 0.332 against 255 and 0.241, and its WRMSE is above
+  the harmonic model's 0.325: on these harmonic residuals the marginal likelihood puts
+  most of the residual into white noise (sigma_w 0.82 of a standardised residual) and a
+  length scale in z shorter than the plane spacing. The thesis' own hyper-parameters have
+  a lower likelihood on these residuals (-1919 against -1825) and give SAE 347.
 """
 
 from __future__ import annotations
@@ -22,7 +27,8 @@ from nausicaa.updraft.reference import TABLE_4_1
 pytestmark = pytest.mark.thesis_data
 
 FOUR_FANS_SHORT = pytest.mark.xfail(
-    strict=True, reason="four fans: plume WRMSE 0.61 vs 0.419 and GP WRMSE above the harmonic model (see module docstring)"
+    strict=True,
+    reason="four fans: plume WRMSE 0.61 vs 0.419; GP SAE 354 vs 255, WRMSE 0.332 vs 0.241, above the harmonic 0.325 (module docstring)",
 )
 LAYOUTS = ["single", pytest.param("four", marks=FOUR_FANS_SHORT)]
 

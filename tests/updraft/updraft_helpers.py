@@ -6,19 +6,24 @@ import numpy as np
 
 from nausicaa.updraft.fit import FitConfig, GPSearch, ParametricSearch
 from nausicaa.updraft.measurements import FanLayout, Grid, Measurements, TimeSeries
+from nausicaa.updraft.reference import THESIS_CHOICES
 
-# The thesis' selected settings (section 4.3) with few starts: fast enough for the default run.
-THESIS_SETTINGS = FitConfig(
-    search=ParametricSearch(
-        losses=("soft_l1",),
-        f_scales=(1.0, 1.5),
-        fan_groups={"four": ((0, 2), (1, 3))},
-        gammas=((0.05, 0.20, 0.70, 1.5, 2), (0.03, 0.10, 0.80, 1.5, 2)),
-        n_starts=3,
-    ),
-    gp=GPSearch(kernels=("matern32", "matern52"), alpha_scales=(1.0, 1.2), cv_folds=1, n_starts=1, max_iter=60, lpo_max_iter=5),
-)
-
+# The thesis' own choices (section 4.3, reference.THESIS_CHOICES), per layout, with few starts:
+# Table 4.1 was produced with these, so the acceptance test fits with them (the stage searches).
+THESIS_SETTINGS = {
+    layout: FitConfig(
+        search=ParametricSearch(
+            losses=(choice["loss"],),
+            f_scales=tuple(sorted(set(choice["f_scale"]))),
+            fan_groups={"four": ((0, 2), (1, 3))},
+            gammas=(choice["gamma"],),
+            search_starts=2,
+            n_starts=6,
+        ),
+        gp=GPSearch(kernels=(choice["kernel"],), alpha_scales=(choice["alpha_scale"],), cv_folds=1, n_starts=2, max_iter=100, lpo_max_iter=5),
+    )
+    for layout, choice in THESIS_CHOICES.items()
+}
 
 
 def ring_plane(xy: np.ndarray, centre=(4.2, 2.4), a0=4.0, r_ring=0.35, delta=0.25, a1=0.8, b1=-0.5, w0=0.05) -> np.ndarray:

@@ -1,0 +1,121 @@
+"""The stage adapter: declared outputs, schema-valid design.json, the issue's metric keys, the report table."""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from nausicaa.core.pipeline import Pipeline
+from nausicaa.core.runner import Runner
+from nausicaa.core.task import RunContext
+from nausicaa.design import task as sizing_task
+from nausicaa.design.analysis import describe
+from nausicaa.design.multistart import select_candidates
+from nausicaa.design.params import Families, Sensitivity
+from nausicaa.design.scenarios import audit_candidate, sample_scenarios
+from nausicaa.design.schema import SelectedDesign
+from nausicaa.design.sensitivity import sensitivities
+from nausicaa.design.workflow import SizingOutcome
+
+from conftest import ROOT
+
+ISSUE_METRICS = [
+    "span_projected_m", "chord_m", "tail_arm_m", "htail_span_m", "vtail_height_m", "mass_kg", "wing_loading_Nm2",
+    "LD", "static_margin", "sink_mps", "alpha_trim_deg", "CLa", "Cma", "Clb", "Cnb", "Clp", "Cmq", "feasible_fraction",
+]
+
+
+def test_the_task_declares_exactly_the_outputs_pipeline_yaml_lists():
+    task = Pipeline(ROOT).task("sizing")
+    assert task is sizing_task.Sizing
+    assert sorted(Pipeline(ROOT).stage("sizing").outputs) == sorted(o.name for o in task.outputs)
+    assert set(task.figures()) == {"robustness_map.png", "three_view.png"}
+
+
+@pytest.fixture(scope="module")
+def outcome(solved, params, trim):
+    small = params.model_copy(update={
+        "robustness": params.robustness.model_copy(update={"n_scenarios": 4, "families": Families(mild=1, harsh=1, gust=1, compound=1)}),
+        "sensitivity": Sensitivity(relative_steps=(0.02, 0.01)),
+    })
+    audit = audit_candidate(trim, solved.start, solved.z, solved.objective, sample_scenarios(small.robustness), small)
+    return SizingOutcome(small, select_candidates([solved], small), [], [audit], describe(solved.z, small), sensitivities(solved.z, small, trim))
+
+
+@pytest.fixture(scope="module")
+def stage_folder(outcome, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("sizing")
+    ctx = RunContext(stage="sizing", out_dir=folder, profile="smoke")
+    original = sizing_task.run_sizing
+    sizing_task.run_sizing = lambda params, progress=None, log=None: outcome
+    try:
+        metrics = sizing_task.Sizing().run(outcome.params, {}, ctx)
+    finally:
+        sizing_task.run_sizing = original
+    return folder, metrics, ctx
+
+
+def test_the_stage_writes_every_declared_output(stage_folder):
+    folder, _, _ = stage_folder
+    for output in sizing_task.Sizing.outputs:
+        assert (folder / output.name).is_file(), output.name
+
+
+def test_the_manifest_metrics_are_exactly_the_issue_s_keys(stage_folder):
+    _, metrics, _ = stage_folder
+    assert list(metrics) == ISSUE_METRICS
+    assert all(isinstance(v, float) for v in metrics.values())
+
+
+def test_design_json_matches_its_schema_and_carries_the_mass_budget(stage_folder):
+    folder, metrics, _ = stage_folder
+    design = SelectedDesign.model_validate_json((folder / "design.json").read_text())
+    assert [g.group for g in design.mass.groups][0] == "Wing and tail surfaces"
+    assert sum(g.mass_g for g in design.mass.groups) == pytest.approx(design.mass.mass_g)
+    assert design.geometry.chord_m == metrics["chord_m"]
+
+
+def test_the_comparison_lists_every_thesis_figure_with_its_relative_difference(stage_folder):
+    folder, metrics, _ = stage_folder
+    with open(folder / "comparison.csv", newline="") as handle:
+        rows = {row["symbol"]: row for row in csv.DictReader(handle)}
+    for symbol in ("b_y", "c", "l_t", "b_H", "h_V", "m", "W/S", "L/D", "SM", "V_sink", "alpha_trim", "C_La", "C_ma", "C_lb", "C_nb", "C_lp", "C_mq"):
+        assert rows[symbol]["relative_difference"] != ""
+    assert float(rows["b_y"]["ours"]) == metrics["span_projected_m"]
+    assert rows["C_nb"]["check"] == "sign" and rows["V_sink"]["check"] == "5%"
+    for row in rows.values():
+        if row["passes"] == "false":
+            assert row["note"], f"{row['symbol']} is off without a named modelling assumption"
+
+
+def test_an_off_figure_is_logged_with_its_modelling_assumption(stage_folder):
+    _, metrics, ctx = stage_folder
+    if abs(metrics["chord_m"] / 0.1646 - 1) > 0.05:
+        assert any(line.startswith("off the thesis: c ") and "flat in chord" in line for line in ctx.log_lines)
+
+
+def test_the_report_section_shows_ours_beside_the_thesis(stage_folder):
+    folder, _, _ = stage_folder
+
+    class Files:
+        def file(self, name):
+            return folder / name
+
+    page = sizing_task.Sizing.report_html(Files())
+    assert "Selected design beside the thesis" in page and "<td>Wing chord</td>" in page
+    assert "Table 5.2" in page
+
+
+@pytest.mark.slow
+def test_the_smoke_profile_runs_the_whole_stage_through_the_runner(tmp_path):
+    (tmp_path / "params").mkdir()
+    shutil.copy(ROOT / "params" / "sizing.yaml", tmp_path / "params" / "sizing.yaml")
+    spec = Pipeline(ROOT).stage("sizing")
+    (tmp_path / "pipeline.yaml").write_text(json.dumps({"stages": {"sizing": spec.model_dump()}}))
+    manifest = Runner(Pipeline(tmp_path), profile="smoke").run("sizing", log=lambda _: None)
+    assert list(manifest.metrics) == ISSUE_METRICS
+    assert set(manifest.files) == {o.name for o in sizing_task.Sizing.outputs}
