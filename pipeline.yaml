@@ -40,7 +40,7 @@ stages:
     task: nausicaa.discovery.task:Discover
     params: params/discover.yaml
     inputs: {sysid: sysid, throws: throws}
-    outputs: [effects.json, residuals.csv]
+    outputs: [effects.json, candidates.csv, adopt.yaml, residuals.csv, replay_errors.csv, residuals.png, coefficients.png, replay_errors.png]
   primitives:
     description: dense LQR-stabilised manoeuvre primitive library
     task: nausicaa.primitives.task:BuildPrimitives

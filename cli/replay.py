@@ -57,15 +57,20 @@ def load_plant(pipeline: Pipeline, plant_file: Optional[Path]):
 
 
 def updraft_wind(pipeline: Pipeline, layout):
-    """The updraft surrogate for a known fan layout, when the updraft stage has one; else None (still air)."""
+    """The updraft surrogate (GP model) for a known fan layout, when the updraft stage fitted it; else still air."""
     if not layout:
         return None, "still air"
     if read_manifest(pipeline.artefact_dir("updraft")) is None:
         err.print("[yellow]the throw flew over fans but there is no updraft artefact: replaying in still air[/yellow]")
         return None, "still air (no updraft artefact)"
-    from nausicaa.updraft.task import field_for_layout
+    from nausicaa.updraft.surrogates import find_layout, load_field
 
-    return field_for_layout(load_artefact(pipeline.artefact_dir("updraft")), layout)
+    artefact = load_artefact(pipeline.artefact_dir("updraft"))
+    name = find_layout(artefact.path, layout)
+    if name is None:
+        err.print(f"[yellow]no fitted updraft layout matches the fans at {layout}: replaying in still air[/yellow]")
+        return None, "still air (fan layout not surveyed)"
+    return load_field(artefact.path, name, "gp"), f"updraft surrogate '{name}' (gp, {artefact.id[:19]})"
 
 
 def print_divergence(record_id: str, divergence: dict, where: str) -> None:

@@ -65,7 +65,8 @@ class Manifest(BaseModel):
     def to_json(self) -> str:
         data = self.model_dump()
         data["schema"] = data.pop("schema_")
-        return json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n"
+        # Insertion order, so the metrics read in the order the stage reports them.
+        return json.dumps(data, indent=2, allow_nan=False) + "\n"
 
     @classmethod
     def from_file(cls, path: Path) -> "Manifest":

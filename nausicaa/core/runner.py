@@ -238,10 +238,20 @@ def describe(status: StageStatus) -> str:
 
 
 def metric_summary(metrics: dict[str, Any], limit: int = 6) -> str:
+    """The first few headline numbers, nested metrics flattened to dotted names (single.gp.sae=6.2)."""
     parts = []
-    for key, value in list(metrics.items())[:limit]:
-        if isinstance(value, float):
-            parts.append(f"{key}={value:.4g}")
-        elif isinstance(value, (int, str)):
-            parts.append(f"{key}={value}")
+    for key, value in flatten(metrics):
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            continue
+        parts.append(f"{key}={value:.4g}" if isinstance(value, float) else f"{key}={value}")
+        if len(parts) == limit:
+            break
     return ", ".join(parts)
+
+
+def flatten(metrics: dict[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    items = []
+    for key, value in metrics.items():
+        name = f"{prefix}{key}"
+        items += flatten(value, name + ".") if isinstance(value, dict) else [(name, value)]
+    return items

@@ -66,87 +66,111 @@ def geometry_of(z: Sequence[Any], params: SizingParams) -> Geometry:
 
 def evaluate(z: Sequence[Any], w: Sequence[Any], params: SizingParams, derivatives: Sequence[str] = CORE_DERIVATIVES) -> dict[str, Any]:
     """Every sizing quantity at decision vector z under perturbation w (floats or CasADi symbols)."""
-    alpha, aileron_cmd, elevator_cmd, rudder_cmd = z[0], z[1], z[2], z[3]
     mass_scale, cg_shift, incidence, effectiveness, bias, inertia_scale, stiffness_scale, gust, turn_gust, drag_scale = w
-    mission, limits, weights = params.mission, params.limits, params.objective
     geometry = geometry_of(z, params)
-    out: dict[str, Any] = {}
+    # Surfaces move by effectiveness * (command + neutral bias).
+    commands = [effectiveness * (command + bias) for command in z[1:4]]
+    out = mass_outputs(geometry, params, mass_scale, cg_shift, inertia_scale)
+    out.update(aero_outputs(geometry, z[0], commands, incidence, drag_scale, out, params, derivatives))
+    out.update(performance_outputs(geometry, z[0], incidence, gust, turn_gust, out, params))
+    out.update(structure_outputs(geometry, z[0], incidence, commands, stiffness_scale, out, params))
+    out.update(objective_terms(z, out, params))
+    return out
 
-    # Mass and CG (Table E.13); the perturbations move the CG by a fraction of the MAC and scale the mass.
+
+def mass_outputs(geometry: Geometry, params: SizingParams, mass_scale: Any, cg_shift: Any, inertia_scale: Any) -> dict[str, Any]:
+    """Mass, CG and inertia (Table E.13); a perturbation scales the mass and moves the CG by a fraction of the MAC."""
     props = mass_properties(geometry, params.materials, params.onboard)
     mass = props.mass * mass_scale
-    weight = mass * mission.gravity_mps2
-    x_cg = props.x_cg + cg_shift * geometry.chord
-    out.update(mass_kg=mass, x_cg_m=x_cg, z_cg_m=props.z_cg)
-    out.update(Ixx=props.Ixx * inertia_scale, Iyy=props.Iyy * inertia_scale, Izz=props.Izz * inertia_scale, Ixz=props.Ixz * inertia_scale)
+    out = {
+        "mass_kg": mass,
+        "weight_N": mass * params.mission.gravity_mps2,
+        "x_cg_m": props.x_cg + cg_shift * geometry.chord,
+        "z_cg_m": props.z_cg,
+        "Ixx": props.Ixx * inertia_scale,
+        "Iyy": props.Iyy * inertia_scale,
+        "Izz": props.Izz * inertia_scale,
+        "Ixz": props.Ixz * inertia_scale,
+    }
     for k, value in enumerate(props.groups.values()):
         out[f"group_{k}_kg"] = value * mass_scale
+    return out
 
-    # Aerodynamics at the sizing point. Surfaces move by effectiveness * (command + neutral bias).
-    actual = lambda command: effectiveness * (command + bias)  # noqa: E731
-    airplane = build_airplane(
-        geometry,
-        aileron_deg=actual(aileron_cmd),
-        elevator_deg=actual(elevator_cmd),
-        rudder_deg=actual(rudder_cmd),
-        incidence_deg=incidence,
-        xyz_ref=(x_cg, 0.0, props.z_cg),
-    )
-    atmosphere = asb.Atmosphere(altitude=mission.altitude_m)
-    op_point = asb.OperatingPoint(atmosphere=atmosphere, velocity=mission.speed_mps, alpha=alpha)
+
+def aero_outputs(geometry, alpha, commands, incidence, drag_scale, mass, params, derivatives) -> dict[str, Any]:
+    """AeroBuildup at the sizing point about the CG: coefficients, trim residuals, derivatives, static margin."""
+    aileron, elevator, rudder = commands
+    airplane = build_airplane(geometry, aileron, elevator, rudder, incidence, xyz_ref=(mass["x_cg_m"], 0.0, mass["z_cg_m"]))
+    op_point = asb.OperatingPoint(atmosphere=asb.Atmosphere(altitude=params.mission.altitude_m), velocity=params.mission.speed_mps, alpha=alpha)
     flags = {name: name in derivatives for name in ALL_DERIVATIVES}
-    aero = asb.AeroBuildup(airplane, op_point).run_with_stability_derivatives(**flags)
-    a = {key: _scalar(value) for key, value in aero.items() if key[:1] in ("C", "L", "x")}
-
-    q = op_point.dynamic_pressure()
-    area, span, chord = geometry.wing_area, geometry.span, geometry.chord
-    drag_coefficient = a["CD"] * drag_scale
-    out.update(CL=a["CL"], CD=drag_coefficient, Cm=a["Cm"], Cl=a["Cl"], Cn=a["Cn"], CY=a["CY"])
-    out.update(lift_N=a["L"], weight_N=weight, lift_residual=(a["L"] - weight) / weight)
+    raw = asb.AeroBuildup(airplane, op_point).run_with_stability_derivatives(**flags)
+    a = {key: _scalar(value) for key, value in raw.items() if key[:1] in ("C", "L", "x")}
+    out = {
+        "CL": a["CL"], "CD": a["CD"] * drag_scale, "Cm": a["Cm"], "Cl": a["Cl"], "Cn": a["Cn"], "CY": a["CY"],
+        "lift_N": a["L"], "lift_residual": (a["L"] - mass["weight_N"]) / mass["weight_N"],
+        "dynamic_pressure_Pa": op_point.dynamic_pressure(), "reynolds": op_point.reynolds(geometry.chord),
+    }
     for name, suffix in (("alpha", "a"), ("beta", "b"), ("p", "p"), ("q", "q"), ("r", "r")):
         if flags[name]:
-            for coefficient in ("CL", "CD", "CY", "Cl", "Cm", "Cn"):
-                out[coefficient + suffix] = a[coefficient + suffix]
+            out.update({coefficient + suffix: a[coefficient + suffix] for coefficient in ("CL", "CD", "CY", "Cl", "Cm", "Cn")})
     if flags["alpha"]:
         out["x_np_m"] = a["x_np"]
         out["static_margin"] = -a["Cma"] / a["CLa"]
-
-    # Performance (Table E.12): level-flight sink V D / L, glide ratio, wing loading, Reynolds number.
-    out["LD"] = a["CL"] / drag_coefficient
-    out["sink_mps"] = mission.speed_mps / out["LD"]
-    out["wing_loading_Nm2"] = weight / area
-    out["reynolds"] = op_point.reynolds(chord)
-    out["dynamic_pressure_Pa"] = q
-    out["htail_volume"] = geometry.htail_volume()
-    out["vtail_volume"] = geometry.vtail_volume()
-    out["boom_length_m"] = geometry.boom_length
-    out["alpha_wing_deg"] = alpha + incidence
-    out["gust_alpha_deg"] = np.arctan2d(gust, mission.speed_mps)
-    out["turn_gust_alpha_deg"] = np.arctan2d(turn_gust, mission.turn_speed_mps)
-    if flags["p"]:
-        # Eq. (5.4) as the thesis writes it, with the projected span.
-        out["roll_time_s"] = 2 * out["Ixx"] * mission.speed_mps / (q * area * geometry.span_projected**2 * np.abs(a["Clp"]))
-
-    # Structure (5.3).
-    wing = wing_deflection(geometry, weight, params.materials, limits, stiffness_scale)
-    htail = htail_deflection(geometry, weight, params.materials, limits, stiffness_scale)
-    out.update(wing_deflection_m=wing.deflection, wing_deflection_allowed_m=wing.allowed, wing_penalty=wing.penalty)
-    out.update(htail_deflection_m=htail.deflection, htail_deflection_allowed_m=htail.allowed, htail_penalty=htail.penalty)
-
-    out.update(hinge_moments(geometry, q, alpha + incidence, alpha, actual(aileron_cmd), actual(elevator_cmd), actual(rudder_cmd), params))
-    out["servo_utilisation"] = np.fmax(np.fmax(out["hinge_aileron_Nm"], out["hinge_elevator_Nm"]), out["hinge_rudder_Nm"]) / params.onboard.servo_torque_Nm
-
-    # Objective (5.2) with the Table E.3 weights.
-    trim_effort = elevator_cmd**2 + weights.trim_rudder_factor * rudder_cmd**2 + weights.trim_aileron_factor * aileron_cmd**2
-    out["J_sink"] = weights.sink * out["sink_mps"] / weights.sink_scale_mps
-    out["J_mass"] = weights.mass * mass / weights.mass_scale_kg
-    out["J_trim"] = weights.trim * trim_effort / weights.trim_scale_deg**2
-    out["J_wing"] = weights.wing_deflection * wing.penalty
-    out["J_htail"] = weights.htail_deflection * htail.penalty
-    if flags["p"]:
-        out["J_roll"] = weights.roll_time * out["roll_time_s"] / weights.roll_time_scale_s
-        out["J"] = out["J_sink"] + out["J_mass"] + out["J_trim"] + out["J_wing"] + out["J_htail"] + out["J_roll"]
     return out
+
+
+def performance_outputs(geometry, alpha, incidence, gust, turn_gust, out, params) -> dict[str, Any]:
+    """Table E.12: level-flight sink V D / L, glide ratio, wing loading, tail volumes, roll time (5.4), gust angles."""
+    mission = params.mission
+    glide_ratio = out["CL"] / out["CD"]
+    result = {
+        "LD": glide_ratio,
+        "sink_mps": mission.speed_mps / glide_ratio,
+        "wing_loading_Nm2": out["weight_N"] / geometry.wing_area,
+        "htail_volume": geometry.htail_volume(),
+        "vtail_volume": geometry.vtail_volume(),
+        "boom_length_m": geometry.boom_length,
+        "alpha_wing_deg": alpha + incidence,
+        "gust_alpha_deg": np.arctan2d(gust, mission.speed_mps),
+        "turn_gust_alpha_deg": np.arctan2d(turn_gust, mission.turn_speed_mps),
+    }
+    if "Clp" in out:
+        # Eq. (5.4) as the thesis writes it, with the projected span.
+        q_s = out["dynamic_pressure_Pa"] * geometry.wing_area * geometry.span_projected**2
+        result["roll_time_s"] = 2 * out["Ixx"] * mission.speed_mps / (q_s * np.abs(out["Clp"]))
+    return result
+
+
+def structure_outputs(geometry, alpha, incidence, commands, stiffness_scale, out, params) -> dict[str, Any]:
+    """Tip deflections and penalties (5.3), hinge moments and the servo-torque utilisation."""
+    wing = wing_deflection(geometry, out["weight_N"], params.materials, params.limits, stiffness_scale)
+    htail = htail_deflection(geometry, out["weight_N"], params.materials, params.limits, stiffness_scale)
+    result = {
+        "wing_deflection_m": wing.deflection, "wing_deflection_allowed_m": wing.allowed, "wing_penalty": wing.penalty,
+        "htail_deflection_m": htail.deflection, "htail_deflection_allowed_m": htail.allowed, "htail_penalty": htail.penalty,
+    }
+    result.update(hinge_moments(geometry, out["dynamic_pressure_Pa"], alpha + incidence, alpha, *commands, params))
+    largest = np.fmax(np.fmax(result["hinge_aileron_Nm"], result["hinge_elevator_Nm"]), result["hinge_rudder_Nm"])
+    result["servo_utilisation"] = largest / params.onboard.servo_torque_Nm
+    return result
+
+
+def objective_terms(z, out, params) -> dict[str, Any]:
+    """Objective (5.2) term by term with the Table E.3 weights; J needs the roll time (the p derivative)."""
+    weights = params.objective
+    aileron, elevator, rudder = z[1], z[2], z[3]
+    trim_effort = elevator**2 + weights.trim_rudder_factor * rudder**2 + weights.trim_aileron_factor * aileron**2
+    terms = {
+        "J_sink": weights.sink * out["sink_mps"] / weights.sink_scale_mps,
+        "J_mass": weights.mass * out["mass_kg"] / weights.mass_scale_kg,
+        "J_trim": weights.trim * trim_effort / weights.trim_scale_deg**2,
+        "J_wing": weights.wing_deflection * out["wing_penalty"],
+        "J_htail": weights.htail_deflection * out["htail_penalty"],
+    }
+    if "roll_time_s" in out:
+        terms["J_roll"] = weights.roll_time * out["roll_time_s"] / weights.roll_time_scale_s
+        terms["J"] = sum(terms.values())
+    return terms
 
 
 def hinge_moments(geometry: Geometry, q: Any, alpha_wing_deg: Any, alpha_tail_deg: Any, aileron: Any, elevator: Any, rudder: Any, params: SizingParams) -> dict[str, Any]:

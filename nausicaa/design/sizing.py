@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import aerosandbox as asb
+import casadi
 import numpy
 
 from nausicaa.design.model import DESIGN_VARIABLES, NOMINAL, SizingModel
@@ -107,7 +108,7 @@ class SizingProblem:
             self.opti.variable(init_guess=(b.lower + b.upper) / 2, scale=s, lower_bound=b.lower, upper_bound=b.upper)
             for b, s in zip(self.bounds, scales)
         ]
-        z = casadi_vector(self.variables)
+        z = casadi.vertcat(*self.variables)
         outputs = model.symbolic(z, self.perturbation)
         # Epigraph form: minimise a bound on J. IPOPT then differentiates the model once per
         # iteration (with the constraints) instead of twice.
@@ -154,9 +155,3 @@ def bound_violations(z: numpy.ndarray, bounds: list[Interval], tolerance: float 
         for name, value, b in zip(DESIGN_VARIABLES, z, bounds)
         if not b.contains(value, tolerance * max(1.0, abs(b.upper)))
     ]
-
-
-def casadi_vector(items: list[Any]) -> Any:
-    import casadi
-
-    return casadi.vertcat(*items)

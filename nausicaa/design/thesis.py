@@ -87,9 +87,11 @@ SENSITIVITIES: dict[str, dict[str, float]] = {
 # Why a figure can differ from the thesis: shown beside a row that is off by more than 5%
 # or fails its check. Each names the modelling assumption responsible.
 NOTES: dict[str, str] = {
-    "c": "The objective is flat in chord (J changes by <0.1% over c = 0.145-0.170 m), so c* is set by small slope "
-    "differences: the onboard-item stations (ours: the manufactured glider's, Tables E.23-E.24, shifted to the "
-    "Table E.11 CG; the thesis' sizing-model stations are not published) and the roll-inertia model.",
+    "c": "The objective is flat in chord: with the thesis params, J rises by less than 0.1% over c = 0.145-0.170 m "
+    "(tails re-optimised); at the thesis' c = 0.1646 m it is 0.03% above our optimum and b_H, h_V then match "
+    "Table 5.1 within 1%. So c* is set by small slope differences between models: the onboard-item stations "
+    "(ours: the manufactured glider's, Tables E.23-E.24, shifted to the Table E.11 CG; the thesis' are not "
+    "published), the roll-inertia model and the tape layout.",
     "S": "Follows the chord (S = b c).",
     "AR": "Follows the chord (AR = b / c).",
     "x_CG": "Calibrated, not predicted: the body-item stations are shifted so the mass model puts the CG of the "
@@ -97,6 +99,8 @@ NOTES: dict[str, str] = {
     "z_CG": "Item heights are the manufactured glider's (Tables E.23-E.25) and the wing root sits on the spar "
     "station 26 mm above the boom; the thesis' sizing-model heights are not published.",
     "V_H": "V_H = S_H l_t / (S c) grows as the chord shrinks.",
+    "Re_c": "Follows the chord.",
+    "m_surfaces": "Follows the chord (wing foam is 33 kg/m3 x 6 mm x S).",
     "m_spar": "We tape both faces of the wing along the spar, both faces of the tail plane and both sides of the fin "
     "(the strips that give the surfaces their bending stiffness), with no separate hinge strips.",
     "m_boom": "Table E.10 lists 60 g of onboard items; the thesis' total implies about 2 g more before glue. We book "
@@ -105,7 +109,7 @@ NOTES: dict[str, str] = {
     "J_trim": "A near-zero term: its relative difference is meaningless.",
     "delta_e,trim": "A near-zero trim: its relative difference is meaningless.",
     "J_tau": "Our roll inertia is lower (component model, no wingtip items), see tau_p.",
-    "tau_p": "Our I_xx comes from the component model (about 2.2e-3 kg m2 against the 2.5e-3 implied by Table E.15); "
+    "tau_p": "Our I_xx comes from the component model (about 2.1e-3 kg m2 against the 2.5e-3 implied by Table E.15); "
     "eq. (5.4) with the projected span as the thesis writes it.",
     "C_L,turn": "We report W / (q S) at 4.0 m/s (lift equal to weight in the turn, which is what gives the table's "
     "7.515 m/s2); the thesis' 0.355 is its cruise C_L.",
@@ -119,7 +123,7 @@ NOTES: dict[str, str] = {
     "does not state the tail load).",
     "u_s": "Thin-aerofoil hinge moments (conservative, no viscous relief) at the trim deflections and angle of attack.",
     "C_nb": "AeroBuildup has no wing-fin or boom-fin interference; the fin area follows V_V at its lower bound.",
-    "C_mq": "Follows the tail arm and tail area; AeroBuildup has no downwash lag.",
+    "C_mq": "C_mq scales as V_H l_t / c, and both factors grow as our chord is smaller.",
     "V_sink,tail": "Our scenario families and gust model (a quasi-steady angle-of-attack change) differ from the "
     "thesis' time-domain checks; the tail sink is mainly the drag and mass scales.",
     "feasible": "Scenario feasibility uses flight limits (nausicaa/design/scenarios.py), not the thesis' "

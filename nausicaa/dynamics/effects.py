@@ -312,3 +312,26 @@ class SpanGradientRoll(EffectTerm):
 def _weighted_mean(values: np.ndarray, weights: np.ndarray) -> np.ndarray:
     total = weights.sum(axis=-1)
     return np.where(total > 0, (values * weights).sum(axis=-1) / np.where(total > 0, total, 1.0), 0.0)
+
+
+# -- terms added for discovery (nausicaa.discovery names them as candidate effects) -----------------
+
+
+@register_effect
+class GroundEffect(EffectTerm):
+    name = "ground_effect"
+    description = ("Delta C_L = value * a * alpha * exp(-h / (b/2)) at the CG, h the CG height above the floor "
+                   "and a = 2 pi AR / (AR + 2) with AR = b_ref / c_ref")
+    Params = _Value
+
+    def loads(self, p: _Value, air: AirData) -> np.ndarray:
+        # Near the floor the wing's downwash is blocked and it lifts more: the same form as the
+        # virtual arena's truth term, with the lift slope of the plant's own reference wing.
+        aspect_ratio = air.b_ref / air.c_ref
+        slope = 2.0 * np.pi * aspect_ratio / (aspect_ratio + 2.0)
+        height = np.maximum(air.state[:, 2], 0.0)
+        lift = air.qbar * air.s_ref * p.value * slope * air.alpha * np.exp(-height / (0.5 * air.b_ref))
+        out = np.zeros((air.t.shape[0], 6))
+        out[:, 0] = lift * np.sin(air.alpha)  # normal to the CG airflow in the body x-z plane, upward (-z)
+        out[:, 2] = -lift * np.cos(air.alpha)
+        return out

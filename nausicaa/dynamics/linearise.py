@@ -238,3 +238,47 @@ def trim_glide(plant: PlantParams, nu=(0.0, 0.0, 0.0), speed_guess_mps: float = 
         lift_to_drag=float(horizontal / -climb) if climb < 0 else math.inf,
         residual=float(np.abs(residual(solution.x)).max()),
     )
+
+
+def state_derivatives(plant: PlantParams | PackedPlant, states: np.ndarray, dcmd: np.ndarray,
+                      wind: WindField | np.ndarray | None = None, t: float | np.ndarray = 0.0) -> np.ndarray:
+    """ẋ of many states of one plant at once, (N, 15): the batched :func:`derivative`.
+
+    ``dcmd`` is (3,) or (N, 3); ``wind`` is None (still air), a field sampled at each state's
+    strip centres at time ``t`` (scalar or (N,)), or an (S+1, 3) or (N, S+1, 3) array. The
+    effects' ``loads`` hooks are evaluated once for all rows.
+    """
+    packed = plant if isinstance(plant, PackedPlant) else pack_plant(plant)
+    states = np.ascontiguousarray(np.atleast_2d(np.asarray(states, dtype=float)))
+    n = states.shape[0]
+    if states.shape[1] != N_STATES:
+        raise ValueError(f"states: expected (N, {N_STATES}); found {states.shape}")
+    dcmd = np.ascontiguousarray(np.broadcast_to(np.asarray(dcmd, dtype=float), (n, 3)))
+    winds = _winds_at(packed, states, wind, t)
+    rows = np.arange(n, dtype=np.int64)
+    view = types.SimpleNamespace(scalars=packed.scalars[None], strips=packed.strips[None],
+                                 plant_of=np.zeros(n, dtype=np.int64))
+    extra = np.zeros((n, 6))
+    if packed.load_effects:
+        air = air_data(states, winds, t, view, rows)
+        for effect in packed.load_effects:
+            extra += effect.term.loads(effect.params, air)
+    return batch.evaluate(states, dcmd, winds, packed.scalars[None], packed.strips[None], packed.terms[None], extra,
+                          plant_of=view.plant_of)
+
+
+def _winds_at(packed: PackedPlant, states: np.ndarray, wind: WindField | np.ndarray | None,
+              t: float | np.ndarray) -> np.ndarray:
+    """(N, S+1, 3) wind at the strip centres and CG of every state."""
+    n, s = states.shape[0], packed.strips.shape[0]
+    if wind is None or isinstance(wind, StillAir):
+        return np.zeros((n, s + 1, 3))
+    if isinstance(wind, np.ndarray):
+        if wind.shape not in ((s + 1, 3), (n, s + 1, 3)):
+            raise ValueError(f"wind: expected an ({s + 1}, 3) or ({n}, {s + 1}, 3) array; found {wind.shape}")
+        return np.ascontiguousarray(np.broadcast_to(wind.astype(float), (n, s + 1, 3)))
+    points = np.zeros((n, s + 1, 3))
+    batch.strip_points(states, packed.strips[None], np.zeros(n, dtype=np.int64), np.full(n, packed.wind_at_cg),
+                       np.arange(n, dtype=np.int64), points)
+    times = np.broadcast_to(np.asarray(t, dtype=float), (n,))
+    return np.asarray(wind.velocity(points, times), dtype=float)

@@ -178,6 +178,11 @@ class FitSettings(BaseModel):
     eta: float = Field(0.0, ge=0.0)
     order: int = Field(0, ge=0)
 
+    @property
+    def gamma(self) -> tuple[float, float, float, float, int]:
+        """(lambda_ridge, lambda_cap, kappa, eta, N) as the thesis writes it."""
+        return (self.lambda_ridge, self.lambda_cap, self.kappa, self.eta, self.order)
+
     def fan_scales(self, n_fans: int) -> np.ndarray:
         if len(self.f_scale) == 1:
             return np.full(n_fans, self.f_scale[0])

@@ -58,6 +58,8 @@ class UpdraftField:
     surrogates are mean fields).
     """
 
+    steady_uniform = False  # wind-field protocol: varies in space (nausicaa.dynamics.wind)
+
     centres: np.ndarray  # (F, 2)
     order: int
     outlet_height_m: float

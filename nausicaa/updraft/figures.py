@@ -7,6 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy.spatial import cKDTree
 
 from nausicaa.updraft.fit import MODELS, LayoutFit
 from nausicaa.updraft.gp import polar_features
@@ -106,6 +107,9 @@ def fluctuation_figure(fits: dict[str, LayoutFit], annulus_width_m: float):
     for r, (name, fit) in enumerate(fits.items()):
         data = fit.data
         norm = plt.Normalize(0.0, data.sigma.max())
+        xs = np.arange(data.xy[:, 0].min(), data.xy[:, 0].max() + 0.025, 0.05)
+        ys = np.arange(data.xy[:, 1].min(), data.xy[:, 1].max() + 0.025, 0.05)
+        fine = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
         for col in range(n_cols):
             axis = axes[r, col]
             axis.set_aspect("equal")
@@ -113,7 +117,11 @@ def fluctuation_figure(fits: dict[str, LayoutFit], annulus_width_m: float):
                 axis.axis("off")
                 continue
             plane, z = data.planes[col]
-            image = _plane_map(axis, data, data.sigma, plane, norm, cmap="magma")
+            rows = data.rows(plane)
+            # sigma_i is a step field (annular regions): show each survey point's cell, not a smooth blend.
+            nearest = cKDTree(data.xy[rows]).query(fine)[1]
+            image = axis.pcolormesh(xs, ys, data.sigma[rows][nearest].reshape(len(ys), len(xs)), norm=norm, cmap="magma",
+                                    shading="nearest", rasterized=True)
             for centre in data.centres:
                 for radius in annulus_width_m * (np.arange(1, 6) - 0.5):
                     axis.add_patch(plt.Circle(centre, radius, fill=False, color="0.7", linestyle=":", linewidth=0.6))

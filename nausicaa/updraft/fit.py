@@ -416,12 +416,13 @@ def _parametric_search(datas: dict[str, LayoutData], config: FitConfig, mapper: 
             best = int(np.argmin(scores))
             chosen[name][model] = entries[best]
             for i, ((settings, _), (sae, wrmse), score) in enumerate(zip(entries, totals, scores)):
-                gamma = (settings.lambda_ridge, settings.lambda_cap, settings.kappa, settings.eta, settings.order) if model == "harmonic" else ()
+                gamma = settings.gamma if model == "harmonic" else ()
                 rows[name].append(
                     SearchRow(layout=name, model=model, loss=settings.loss, f_scale=settings.f_scale, gamma=gamma,
                               sae=sae, wrmse=wrmse, score=float(score), selected=(i == best))
                 )
-    refits = [(datas[name], model, settings, search.n_starts, config.seed) for name in datas for model, (settings, _) in chosen[name].items()]
+    refits = [(datas[name], model, settings, search.n_starts, config.seed)
+              for name in datas for model, (settings, _) in chosen[name].items()]
     for (data, model, settings, _, _), thetas in zip(refits, mapper(_fit_job, refits, "parametric final fits")):
         chosen[data.name][model] = (settings, thetas)
     return chosen, rows
@@ -435,6 +436,11 @@ def _residuals(data: LayoutData, parametric) -> np.ndarray:
 
 def _select_kernels(datas, parametric, config: FitConfig, mapper: Mapper):
     gp = config.gp
+    if len(gp.kernels) * len(gp.alpha_scales) == 1:  # nothing to choose: no cross-validation (recorded as NaN)
+        only = (gp.kernels[0], gp.alpha_scales[0])
+        rows = {name: [SearchRow(layout=name, model="gp", kernel=only[0], alpha_scale=only[1], sae=np.nan, wrmse=np.nan,
+                                 score=np.nan, selected=True)] for name in datas}
+        return {name: only for name in datas}, rows
     jobs, keys = [], []
     for name, data in datas.items():
         features = polar_features(data.xy, data.z_fan, data.centres)

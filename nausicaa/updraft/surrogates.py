@@ -297,3 +297,20 @@ def rebuild_gp(surrogate: GPSurrogate) -> FittedGP:
         np.asarray(surrogate.log_params),
         surrogate.standardise_target,
     )
+
+
+def find_layout(folder: Path | str, fans, tolerance_m: float = 0.3) -> str | None:
+    """The fitted layout whose fan centres match `fans` (any order, each within `tolerance_m`); None if none does.
+
+    Tracked fan positions of a flight differ from the surveyed ones by a few centimetres.
+    """
+    surrogates = SurrogateSet.model_validate_json((Path(folder) / "surrogates.json").read_text())
+    wanted = np.asarray(fans, dtype=float).reshape(-1, 2)
+    for name, layout in surrogates.layouts.items():
+        fitted = np.asarray(layout.fans, dtype=float).reshape(-1, 2)
+        if len(fitted) != len(wanted):
+            continue
+        distance = np.linalg.norm(wanted[:, None, :] - fitted[None, :, :], axis=-1)
+        if np.all(distance.min(axis=1) <= tolerance_m) and np.all(distance.min(axis=0) <= tolerance_m):
+            return name
+    return None

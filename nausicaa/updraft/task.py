@@ -40,7 +40,7 @@ class UpdraftFit(Task):
     outputs = (
         Output("surrogates.json", schema=SurrogateSet, description="per-plane parameters, GP, metrics and tabulation error per layout"),
         Output("metrics.csv", description="SAE and WRMSE per layout, model and plane: in-sample and leave-one-plane-out"),
-        Output("search.csv", description="every candidate of the recorded search, with the selected ones marked"),
+        Output("search.csv", description="every candidate of the recorded search (gp rows: errors on held-out planes), selected ones marked"),
         Output("fields.npz", description="lattices of the continuous field: sigma_i, GP residual mean and std"),
         Output("maps.png", figure=True, description="measured and fitted mean w on every plane"),
         Output("errors.png", figure=True, description="per-height SAE and WRMSE (Figs 4.11-4.12) and their leave-one-plane-out values"),
@@ -51,9 +51,9 @@ class UpdraftFit(Task):
         measurements = read_measurements(inputs["measurements"].file(GRID_FILE).parent)
         mapper = pool_map(params.workers, ctx.progress)
         fits = fit_layouts(measurements, params.fit_config(), mapper)
-        layouts = {}
-        arrays = {}
-        for (name, fit), (tables, tabulation) in zip(fits.items(), mapper(_tables_job, [(fit, params) for fit in fits.values()], "tabulating fields")):
+        tabulated = mapper(_tables_job, [(fit, params) for fit in fits.values()], "tabulating fields")
+        layouts, arrays = {}, {}
+        for (name, fit), (tables, tabulation) in zip(fits.items(), tabulated):
             layouts[name] = describe_layout(fit, tabulation, params.gp.standardise_target)
             arrays.update(lattice_arrays(name, tables))
             ctx.log(_summary(fit, tabulation.mean_rms_mps))

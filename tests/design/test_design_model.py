@@ -91,3 +91,20 @@ def test_a_multistart_where_every_start_fails_stops_with_a_clear_error(model, pa
     capped = params.model_copy(update={"solver": Solver(n_starts=2, n_keep=1, max_iterations=2)})
     with pytest.raises(NoFeasibleDesign, match="none of the 2 starts gave a feasible design.*Maximum_Iterations_Exceeded"):
         run_sizing(capped, model=model)
+
+
+@pytest.mark.slow
+def test_a_start_stopped_by_the_iteration_cap_is_recorded_and_the_stage_carries_on(model, params):
+    from nausicaa.design.params import Families, Sensitivity
+    from nausicaa.design.tables import multistart_rows
+
+    # With the thesis params, start 0 needs 29 IPOPT iterations and start 1 needs 22 (multistart.csv).
+    capped = params.model_copy(update={
+        "solver": Solver(n_starts=2, n_keep=2, max_iterations=25),
+        "robustness": params.robustness.model_copy(update={"n_scenarios": 4, "families": Families(mild=1, harsh=1, gust=1, compound=1)}),
+        "sensitivity": Sensitivity(relative_steps=(0.02, 0.01)),
+    })
+    outcome = run_sizing(capped, model=model)
+    rows = multistart_rows(outcome)
+    assert any(row["status"] == "Maximum_Iterations_Exceeded" and row["feasible"] is False for row in rows)
+    assert outcome.selected.feasible_fraction > 0 and len(outcome.selected.results) == 4

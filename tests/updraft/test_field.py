@@ -8,7 +8,16 @@ import pytest
 from nausicaa.dynamics.wind import WindField
 from nausicaa.updraft.fit import MODELS, FitConfig, GPSearch, ParametricSearch, fit_layouts
 from nausicaa.updraft.gp import polar_features
-from nausicaa.updraft.surrogates import TableSettings, build_field, describe_layout, load_field, read_tables, tabulate, write_npz, lattice_arrays, SurrogateSet
+from nausicaa.updraft.surrogates import (
+    SurrogateSet,
+    TableSettings,
+    build_field,
+    describe_layout,
+    lattice_arrays,
+    load_field,
+    tabulate,
+    write_npz,
+)
 from updraft_helpers import synthetic_survey
 
 CONFIG = FitConfig(

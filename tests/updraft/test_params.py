@@ -29,7 +29,7 @@ def test_thesis_choices_are_inside_the_search_space(layout):
     matches = [
         c for c in candidates
         if c.loss == choice["loss"] and c.f_scale == choice["f_scale"]
-        and (c.lambda_ridge, c.lambda_cap, c.kappa, c.eta, c.order) == choice["gamma"]
+        and c.gamma == choice["gamma"]
     ]
     assert matches, f"{layout}: thesis choice {choice} not among the {len(candidates)} harmonic candidates"
     assert choice["kernel"] in params.gp.kernels

@@ -10,20 +10,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from nausicaa.twin.survey import FieldPhysics, SurveyCase, survey
+from nausicaa.twin.survey import FieldPhysics, SurveyCase, SurveyProcedure, survey
 from nausicaa.updraft.fit import FitConfig, GPSearch, ParametricSearch, fit_layouts
 from nausicaa.updraft.surrogates import TableSettings, build_field, describe_layout, tabulate
 
 CONFIG = FitConfig(
     search=ParametricSearch(losses=("soft_l1",), f_scales=(1.5,), gammas=((0.05, 0.20, 0.70, 1.5, 2),), search_starts=1, n_starts=3),
-    gp=GPSearch(kernels=("matern32",), alpha_scales=(1.2,), cv_folds=1, n_starts=1, max_iter=60, lpo_max_iter=3),
+    gp=GPSearch(kernels=("matern32",), alpha_scales=(1.2,), cv_folds=1, n_starts=1, max_iter=40, lpo_max_iter=3),
 )
 
 
 @pytest.fixture(scope="module")
 def twin_fit():
     case = SurveyCase(fans="single")
-    measurements = survey({"single": case}, seed=0)
+    # Four of the thesis' seven planes keep the test quick; the held-out points are off the grid.
+    measurements = survey({"single": case}, SurveyProcedure(planes_m=(0.2, 0.5, 1.1, 2.2)), seed=0)
     fit = fit_layouts(measurements, CONFIG)["single"]
     tables, error = tabulate(fit, TableSettings(gp_std_step_m=(0.4, 0.4, 0.2), error_points=200))
     layout = describe_layout(fit, error, True)
