@@ -24,6 +24,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from nausicaa.dynamics.commands import surface_targets
 from nausicaa.dynamics.plant import PlantParams, TimingParams
+from nausicaa.dynamics.state import body_to_arena
 
 Vec3 = tuple[float, float, float]
 
@@ -124,7 +125,7 @@ class Vicon(Frozen):
         so its filters start warm: here, at the true velocity and rates of the first frame.
         """
         out = poses.copy()
-        c = _dcm(poses[:, 3], poses[:, 4], poses[:, 5])
+        c = body_to_arena(poses[:, 3:6])
         velocity = np.diag([1.0, 1.0, -1.0]) @ _dcm_single(warm[3:6]) @ warm[6:9]  # arena-frame velocity (B.9 inverted)
         rates = warm[9:12].copy()
         out[0, 6:9], out[0, 9:12] = warm[6:9], warm[9:12]
@@ -215,18 +216,8 @@ def _interpolate_states(t: np.ndarray, states: np.ndarray, at: np.ndarray) -> np
     return (1.0 - weight) * states[index] + weight * states[index + 1]
 
 
-def _dcm(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
-    """(K, 3, 3) body-to-arena (z down) direction cosines, eq. B.10."""
-    sf, cf, st, ct, sp, cp = np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi)
-    return np.stack([
-        np.stack([ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp], -1),
-        np.stack([ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp], -1),
-        np.stack([-st, sf * ct, cf * ct], -1),
-    ], -2)
-
-
 def _dcm_single(angles: np.ndarray) -> np.ndarray:
-    return _dcm(np.array([angles[0]]), np.array([angles[1]]), np.array([angles[2]]))[0]
+    return body_to_arena(np.asarray(angles)[:3])
 
 
 def _log_so3(q: np.ndarray) -> np.ndarray:

@@ -1,8 +1,7 @@
-"""Fixtures for the dynamics tests: the as-built plant and the thesis' lab data (skipped when absent)."""
+"""Fixtures for the dynamics tests: the as-built plant (the thesis data fixture is in tests/conftest.py)."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -18,14 +17,6 @@ REPO = Path(__file__).resolve().parents[2]
 def plant() -> PlantParams:
     """The as-built glider (params/airframe.yaml) with the Tables F.9–F.12 calibration."""
     return plant_from_params(REPO / "params" / "airframe.yaml")
-
-
-@pytest.fixture(scope="session")
-def thesis_data() -> Path:
-    root = Path(os.environ.get("NAUSICAA_THESIS_DATA", REPO / ".." / "shared" / "data" / "thesis")).resolve()
-    if not root.is_dir():
-        pytest.skip(f"thesis lab data not found at {root} (set NAUSICAA_THESIS_DATA)")
-    return root
 
 
 @pytest.fixture

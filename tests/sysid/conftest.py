@@ -8,15 +8,12 @@ from nausicaa.flight.records import ThrowRecord, read_throws
 from nausicaa.twin.airframe import thesis_glider
 from nausicaa.twin.glider import TruthGlider
 from nausicaa.twin.launches import ThrowCampaign, fly_campaign
-from sysid_support import PLANTED, thesis_data
+from sysid_support import PLANTED
 
 
 @pytest.fixture(scope="session")
-def real_calibration_records() -> list:
-    folder = thesis_data() / "cal"
-    if not folder.is_dir():
-        pytest.skip(f"thesis data not found at {folder} (set NAUSICAA_THESIS_DATA)")
-    return [r for r in read_throws(folder) if isinstance(r, ThrowRecord)]
+def real_calibration_records(thesis_data) -> list:
+    return [r for r in read_throws(thesis_data / "cal") if isinstance(r, ThrowRecord)]
 
 
 @pytest.fixture(scope="session")
