@@ -66,7 +66,7 @@ def sensitivities(design_z: numpy.ndarray, params: SizingParams, trim: TrimSolve
         steps = [r * abs(p) for r in settings.relative_steps]
         perturbed = [_perturbed_pair(trim, geometry, k, h, scheme, guess) for h in steps]
         for q in outputs:
-            entries.append(_select_step(q, name, p, baseline.outputs[q], steps, perturbed, scheme, settings))
+            entries.append(select_step(q, name, p, baseline.outputs[q], steps, perturbed, scheme, settings))
     return entries
 
 
@@ -83,7 +83,11 @@ def _perturbed_pair(trim, geometry, k, h, scheme, guess):
     return ok, plus, minus
 
 
-def _select_step(q, name, p, q0, steps, perturbed, scheme, settings) -> SensitivityEntry:
+def select_step(q, name, p, q0, steps, perturbed, scheme, settings) -> SensitivityEntry:
+    """Lines 10-18 of Algorithm E.3 for output q and parameter p: the least-error step, or unresolved.
+
+    ``perturbed`` holds, per step, (trimmed, outputs at p + h, outputs at p - h).
+    """
     norm = p / max(abs(q0), settings.output_floor)
     estimates = [
         derivative_estimate(scheme, q0, plus and plus[q], minus and minus[q], h) if ok else math.nan

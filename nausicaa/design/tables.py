@@ -7,6 +7,8 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numpy
+
 from nausicaa.design.model import DESIGN_VARIABLES, PERTURBATIONS
 from nausicaa.design.scenarios import alpha_margin_deg
 from nausicaa.design.thesis import SENSITIVITIES, ComparisonRow
@@ -22,10 +24,10 @@ def write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
 
 
 def _cell(value: Any) -> Any:
-    if isinstance(value, float):
-        return "" if math.isnan(value) else repr(value)
-    if isinstance(value, bool):
+    if isinstance(value, (bool, numpy.bool_)):
         return "true" if value else "false"
+    if isinstance(value, (float, numpy.floating)):
+        return "" if math.isnan(value) else repr(float(value))  # repr: shortest exact text; float(): no "np.float64(...)"
     return value
 
 

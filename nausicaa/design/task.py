@@ -70,6 +70,11 @@ class Sizing(Task):
         for row in comparison:
             if row.passes is False:
                 ctx.log(f"off the thesis: {row.symbol} ours {row.ours:.4g} vs {row.thesis:.4g} ({row.relative_difference:+.1%}): {row.note}")
+        if feasibility_note(outcome):
+            ctx.log(f"{selected.feasible_fraction:.0%} of {len(selected.results)} scenarios feasible. {feasibility_note(outcome)}")
+        for row in sensitivity_rows(outcome):
+            if not row["same_sign"]:
+                ctx.log(f"sensitivity of {row['output']} to {row['parameter']}: ours {row['sensitivity']:.3g}, Table 5.2 {row['thesis']:.3g} (sign differs)")
         return metrics(outcome)
 
     @classmethod

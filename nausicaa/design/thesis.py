@@ -124,8 +124,9 @@ NOTES: dict[str, str] = {
     "u_s": "Thin-aerofoil hinge moments (conservative, no viscous relief) at the trim deflections and angle of attack.",
     "C_nb": "AeroBuildup has no wing-fin or boom-fin interference; the fin area follows V_V at its lower bound.",
     "C_mq": "C_mq scales as V_H l_t / c, and both factors grow as our chord is smaller.",
-    "V_sink,tail": "Our scenario families and gust model (a quasi-steady angle-of-attack change) differ from the "
-    "thesis' time-domain checks; the tail sink is mainly the drag and mass scales.",
+    "V_sink,tail": "Our gust is a quasi-steady angle-of-attack change that leaves the air-relative sink alone, so the "
+    "tail sink comes from the drag and mass scales only; the thesis' gust and trim-time model (Table E.6) is not "
+    "published.",
     "feasible": "Scenario feasibility uses flight limits (nausicaa/design/scenarios.py), not the thesis' "
     "unpublished rule.",
     "SM": "Follows the optimum: the static-margin interval [0.05, 0.10] is a constraint, active at its upper end.",

@@ -6,19 +6,12 @@ built once per session and shared.
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import numpy
 import pytest
 
 from nausicaa.core.params import load_params
 from nausicaa.design.params import SizingParams
 
-ROOT = Path(__file__).resolve().parents[2]
-
-# Table 5.1 / E.11–E.12: the thesis' selected design as a decision vector.
-THESIS_Z = numpy.array([3.808, 0.0, -0.114, 0.0, 0.750, 0.1646, 0.4000, 0.3656, 0.1188])
-THESIS_GEOMETRY = THESIS_Z[4:]
+from design_support import ROOT
 
 
 @pytest.fixture(scope="session")

@@ -14,7 +14,7 @@ from nausicaa.design.mass import combine, mass_properties, point
 from nausicaa.design.params import Limits, Planform
 from nausicaa.design.structure import softplus, tip_deflection
 
-from conftest import THESIS_GEOMETRY
+from design_support import THESIS_GEOMETRY
 
 
 def thesis_geometry(params) -> Geometry:

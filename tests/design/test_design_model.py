@@ -11,7 +11,7 @@ from nausicaa.design.multistart import initial_guesses, select_candidates
 from nausicaa.design.params import Solver
 from nausicaa.design.workflow import NoFeasibleDesign, run_sizing
 
-from conftest import THESIS_GEOMETRY, THESIS_Z
+from design_support import THESIS_GEOMETRY, THESIS_Z
 
 TABLE_5_1 = {"span_projected_m": 0.750, "chord_m": 0.1646, "tail_arm_m": 0.400, "htail_span_m": 0.3656, "vtail_height_m": 0.1188}
 CHORD_SHORTFALL = (

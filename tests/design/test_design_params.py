@@ -11,7 +11,7 @@ from nausicaa.core.errors import ParamsError
 from nausicaa.core.params import load_params
 from nausicaa.design.params import SizingParams
 
-from conftest import ROOT
+from design_support import ROOT
 
 
 def write_params(tmp_path: Path, overrides: dict) -> Path:

@@ -11,11 +11,9 @@ from nausicaa.design.model import NOMINAL, PERTURBATIONS
 from nausicaa.design.multistart import initial_guesses, same_geometry, select_candidates
 from nausicaa.design.params import Robustness, SizingParams, Solver
 from nausicaa.design.scenarios import RobustAudit, Scenario, ScenarioResult, lexicographic_order, sample_scenarios
-from nausicaa.design.sensitivity import _select_step, scheme_for
+from nausicaa.design.sensitivity import select_step, scheme_for
 from nausicaa.design.sizing import Solution, variable_bounds
 from nausicaa.design.turn import roll_entry_bank, turn_check
-
-from conftest import THESIS_Z
 
 
 def solution(start, geometry, objective, converged=True, audit=()):
@@ -109,7 +107,7 @@ def test_step_selection_recovers_the_derivative_of_a_cubic():
     p, q0 = 2.0, 8.0  # q = p^3, dq/dp = 12, S = p / q dq/dp = 3
     steps = [0.08, 0.04, 0.02, 0.01]
     perturbed = [(True, {"q": (p + h) ** 3}, {"q": (p - h) ** 3}) for h in steps]
-    entry = _select_step("q", "p", p, q0, steps, perturbed, "central", SizingParams().sensitivity)
+    entry = select_step("q", "p", p, q0, steps, perturbed, "central", SizingParams().sensitivity)
     assert entry.status == "stable"
     assert entry.value == pytest.approx(3.0, rel=1e-4)
     assert entry.step == 0.01
@@ -118,7 +116,7 @@ def test_step_selection_recovers_the_derivative_of_a_cubic():
 def test_a_step_whose_perturbed_design_did_not_trim_is_never_chosen():
     steps = [0.08, 0.04]
     perturbed = [(False, None, None), (True, {"q": 2.04}, {"q": 1.96})]
-    entry = _select_step("q", "p", 1.0, 2.0, steps, perturbed, "central", SizingParams().sensitivity)
+    entry = select_step("q", "p", 1.0, 2.0, steps, perturbed, "central", SizingParams().sensitivity)
     assert entry.step == 0.04
     assert entry.status == "unresolved"  # one usable step: no truncation estimate, nothing defensible
 

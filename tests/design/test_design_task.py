@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import json
 import shutil
-from pathlib import Path
 
 import pytest
 
@@ -21,7 +20,7 @@ from nausicaa.design.schema import SelectedDesign
 from nausicaa.design.sensitivity import sensitivities
 from nausicaa.design.workflow import SizingOutcome
 
-from conftest import ROOT
+from design_support import ROOT
 
 ISSUE_METRICS = [
     "span_projected_m", "chord_m", "tail_arm_m", "htail_span_m", "vtail_height_m", "mass_kg", "wing_loading_Nm2",
@@ -119,3 +118,9 @@ def test_the_smoke_profile_runs_the_whole_stage_through_the_runner(tmp_path):
     manifest = Runner(Pipeline(tmp_path), profile="smoke").run("sizing", log=lambda _: None)
     assert list(manifest.metrics) == ISSUE_METRICS
     assert set(manifest.files) == {o.name for o in sizing_task.Sizing.outputs}
+
+
+def test_csv_cells_are_plain_numbers(stage_folder):
+    folder, _, _ = stage_folder
+    for name in ("comparison.csv", "multistart.csv", "candidates.csv", "scenarios.csv", "sensitivities.csv"):
+        assert "np." not in (folder / name).read_text(), name
