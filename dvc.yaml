@@ -1,5 +1,5 @@
 # Generated from pipeline.yaml by `nausicaa pipeline sync`; do not edit by hand.
-# Declared but not implemented yet (left out): discover, primitives, validate, compress, tune, ladder, bundle, replay
+# Declared but not implemented yet (left out): primitives, validate, compress, tune, ladder, bundle, replay
 stages:
   measurements:
     cmd: nausicaa run measurements
@@ -54,6 +54,18 @@ stages:
     - nausicaa/sysid
     outs:
     - artefacts/sysid
+  discover:
+    cmd: nausicaa run discover
+    deps:
+    - params/discover.yaml
+    - artefacts/sysid
+    - artefacts/throws
+    - nausicaa/discovery
+    - nausicaa/dynamics
+    - nausicaa/flight
+    - nausicaa/sysid
+    outs:
+    - artefacts/discover
   report:
     cmd: nausicaa run report
     deps:

@@ -4,7 +4,8 @@
 # the calibrated plant's prediction at the measured state and realised surface state; attribution
 # to the candidate library (nausicaa/discovery/candidates.py: default_library) by the cross-validated
 # lasso across throws, a bootstrap over throws and Benjamini-Hochberg FDR control; a candidate is
-# found only if it is significant AND lowers the held-out replay objective by min_heldout_improvement.
+# found only if it is significant AND lowers the held-out replay error by min_heldout_improvement,
+# throw by throw (Wilcoxon signed-rank at heldout_alpha).
 differentiation:
   window_s: 0.15          # acceleration filter window (31 frames at 200 Hz), polynomial order 3
   state_window_s: 0.05    # the states the model is evaluated at
@@ -16,7 +17,8 @@ attribution:
   bootstrap_draws: 500
   interval: 0.95
   fdr: 0.05
-min_heldout_improvement: 0.05
+min_heldout_improvement: 0.05   # of the calibrated plant's held-out replay error (median over throws)
+heldout_alpha: 0.05             # one-sided Wilcoxon signed-rank test that the per-throw errors fall
 max_found: 5
 refine_iterations: 4
 refit: true               # recalibrate with sysid's Calibrator, the found effects in its prior

@@ -14,8 +14,9 @@ candidates' regressors scaled alike (:func:`design`). Then:
    on top of the support".
 3. **Uncertainty** — a bootstrap over throws (whole throws resampled with replacement)
    repeats step 2; a coefficient's interval is the bootstrap percentile interval and its
-   p-value the two-sided normal tail of estimate / bootstrap standard deviation (a percentile
-   count would floor p at 1/draws, too coarse for FDR control over fifty candidates).
+   p-value the two-sided Student tail (throws - 1 degrees of freedom) of estimate / bootstrap
+   standard deviation (a percentile count would floor p at 1/draws, too coarse for FDR
+   control over fifty candidates).
 4. **False discoveries** — Benjamini–Hochberg q-values over the candidates the data excite.
 5. **Ranking** — by the share of the residual variance each explains uniquely: the rise in
    residual sum of squares when a selected candidate is dropped from the support, or the
@@ -32,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-from scipy.stats import norm
+from scipy.stats import t as student_t
 from sklearn.linear_model import Lasso, LassoCV
 from sklearn.model_selection import GroupKFold
 
@@ -142,9 +143,12 @@ def attribute(data: Design, names: Sequence[str], settings: AttributionSettings 
     stats = statistics(data, columns, unit)
     estimate, variance, total = _estimates(stats, support_local)
     draws = _bootstrap(stats, support_local, settings)
-    sd = draws.std(axis=0, ddof=1)
+    throws = len(data.y)
+    # The bootstrap variance of a statistic of n units is low by (n - 1) / n, and with tens of
+    # throws the estimate / standard error ratio is Student- rather than normal-distributed.
+    sd = draws.std(axis=0, ddof=1) * np.sqrt(throws / (throws - 1))
     z = np.divide(np.abs(estimate), sd, out=np.full_like(estimate, np.inf), where=sd > 0)
-    p = np.where(np.isfinite(estimate), 2.0 * norm.sf(z), 1.0)
+    p = np.where(np.isfinite(estimate), 2.0 * student_t.sf(z, throws - 1), 1.0)
     tail = 0.5 * (1.0 - settings.interval)
     low, high = np.quantile(draws, [tail, 1.0 - tail], axis=0)
     flip = np.mean(np.sign(draws) != np.sign(estimate), axis=0)

@@ -59,7 +59,6 @@ from nausicaa.flight.records import ThrowRecord
 from nausicaa.sysid.replay import logged_commands
 
 AXES = ("X", "Y", "Z", "L", "M", "N")
-FORCE_AXES, MOMENT_AXES = slice(0, 3), slice(3, 6)
 
 
 class Differentiation(BaseModel):
@@ -129,14 +128,13 @@ class EquationError:
 
 def measure_motion(record: ThrowRecord, settings: Differentiation = Differentiation()) -> MeasuredMotion:
     """Reconstruct the throw's kinematics and accelerations from its poses; see the module docstring."""
-    frames, t_clock, poses = _frame_clock(record, settings)
-    rate = 1.0 / np.median(np.diff(t_clock) / np.diff(frames)) if len(frames) > 1 else 0.0
+    frames, t0, h, poses = _frame_clock(record, settings)
+    rate = 1.0 / h
     window = settings.window_frames(rate)
-    if len(frames) < 3 or frames[-1] - frames[0] + 1 < window + 2:
+    if frames[-1] - frames[0] + 1 < window + 2:
         raise InputError(f"record {record.id}: too short to differentiate ({len(frames)} frames, window {window})")
     grid = np.arange(frames[0], frames[-1] + 1)
-    h = 1.0 / rate
-    t = t_clock[0] + (grid - frames[0]) * h
+    t = t0 + (grid - frames[0]) * h
     angles = np.unwrap(poses[:, 3:6], axis=0)
     spline = CubicSpline(frames, np.column_stack([poses[:, 0:3], angles]), axis=0)
     resampled = spline(grid)
@@ -168,15 +166,17 @@ def measure_motions(records: Sequence[ThrowRecord], settings: Differentiation = 
     return motions, skipped
 
 
-def _frame_clock(record: ThrowRecord, settings: Differentiation) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Unique frames, their times on the frame clock (aligned to the record clock), and their poses."""
+def _frame_clock(record: ThrowRecord, settings: Differentiation) -> tuple[np.ndarray, float, float, np.ndarray]:
+    """Unique frame numbers, the record-clock time of the first, the frame period, and the frames' poses.
+
+    The frame clock is aligned to the record's by the median offset between the two.
+    """
     frames, first = np.unique(np.asarray(record.frame, dtype=np.int64), return_index=True)
-    poses = record.states[first, 0:6]
-    host_t = record.t_s[first]
+    poses, host_t = record.states[first, 0:6], record.t_s[first]
+    if len(frames) < 3:
+        raise InputError(f"record {record.id}: too short to differentiate ({len(frames)} frames)")
     if not np.isfinite(poses).all():
         raise InputError(f"record {record.id}: non-finite poses")
-    if len(frames) < 2:
-        return frames, host_t, poses
     if settings.frame_rate_hz is not None:
         period = 1.0 / settings.frame_rate_hz
     else:
@@ -185,7 +185,7 @@ def _frame_clock(record: ThrowRecord, settings: Differentiation) -> tuple[np.nda
             raise InputError(f"record {record.id}: frame numbers and times do not both increase")
         period = 1.0 / round(1.0 / period)  # Vicon runs at a whole number of frames per second
     elapsed = (frames - frames[0]) * period
-    return frames, elapsed + float(np.median(host_t - elapsed)), poses
+    return frames, float(np.median(host_t - elapsed)), period, poses
 
 
 def _body_kinematics(smooth: np.ndarray, first: np.ndarray) -> np.ndarray:

@@ -34,7 +34,9 @@ class DiscoverParams(StageParams):
     attribution: AttributionSettings = AttributionSettings()
     candidates: list[Candidate] | None = Field(None, description="the candidate library; None: the default library")
     extra_candidates: list[Candidate] = Field(default_factory=list, description="added to the library")
-    min_heldout_improvement: float = Field(0.05, gt=0.0, lt=1.0)
+    min_heldout_improvement: float = Field(0.05, gt=0.0, lt=1.0, description="fall of the held-out replay error "
+                                           "(median over throws, fraction of the calibrated plant's) an effect must bring")
+    heldout_alpha: float = Field(0.05, gt=0.0, lt=1.0, description="level of the Wilcoxon test of that gain")
     max_found: int = Field(5, ge=1)
     refine_iterations: int = Field(4, ge=0)
     refit: bool = Field(True, description="recalibrate with sysid's Calibrator, the found effects in its prior")
@@ -50,14 +52,8 @@ class DiscoverParams(StageParams):
     def settings(self, sysid: SysidParams) -> DiscoverySettings:
         return DiscoverySettings(differentiation=self.differentiation, attribution=self.attribution,
                                  library=self.library(), min_heldout_improvement=self.min_heldout_improvement,
-                                 max_found=self.max_found, refine_iterations=self.refine_iterations,
+                                 heldout_alpha=self.heldout_alpha, max_found=self.max_found, refine_iterations=self.refine_iterations,
                                  weights=sysid.calibration.weights)
-
-
-class Interval(BaseModel):
-    value: float | None
-    low: float | None
-    high: float | None
 
 
 class CandidateRow(BaseModel):
@@ -73,13 +69,16 @@ class CandidateRow(BaseModel):
     variance_explained: float | None
     rank: int
     heldout_improvement: float | None
+    heldout_p: float | None
     marginal_improvement: float | None
+    marginal_p: float | None
     found: bool
     note: str
 
 
 class Errors(BaseModel):
-    replay_score: float | None
+    replay_error: float | None = Field(description="median over held-out throws of the per-throw replay objective")
+    replay_score: float | None = Field(description="mean over held-out throws (sysid's held-out score)")
     equation_rms: dict[str, float | None]
     table_f8: dict[str, float | None]
 
@@ -136,9 +135,12 @@ class Discover(Task):
         records = read_mcap(inputs["throws"].file("throws.mcap"))
         train, heldout, excluded = split_records(records, calibration, str(inputs["throws"].path))
         settings = params.settings(sysid_params)
-        discovery = discover(plant, train, heldout, settings, progress=ctx.log)
+        try:
+            discovery = discover(plant, train, heldout, settings, progress=ctx.log)
+        except ValueError as exc:
+            raise InputError(f"{inputs['throws'].path}: {exc}") from None
         discovery.skipped.update(excluded)
-        after, note = self.refit_after(params, discovery, plant, calibration, sysid_params, records, heldout, settings)
+        after, note = after_adoption(params, discovery, plant, calibration, sysid_params, records, heldout, settings)
         ctx.log(note)
         report = build_report(discovery, after, params, sysid.id, note, train, heldout)
         ctx.write_json("effects.json", report)
@@ -155,47 +157,49 @@ class Discover(Task):
                                                                  "held-out replay error"))
         return metrics(discovery, after, len(train), len(heldout))
 
-    def refit_after(self, params: DiscoverParams, discovery: Discovery, plant: PlantParams,
-                    calibration: CalibrationSummary, sysid_params: SysidParams, records, heldout,
-                    settings: DiscoverySettings) -> tuple[Evaluation, str]:
-        """The held-out errors after adoption: refitted with sysid's Calibrator, or the found effects alone."""
-        if not discovery.found:
-            return discovery.after, "nothing found: the plant is unchanged"
-        if not params.refit:
-            return discovery.after, "refit off: after = the calibrated plant plus the found effects"
-        prior = prior_plant(plant, calibration.estimates, sysid_params.parameters)
-        try:
-            refitted = refit(prior, discovery.found_specs, records, sysid_params.calibration, sysid_params.parameters)
-        except ValueError as exc:
-            return discovery.after, f"refit failed ({exc}); after = the calibrated plant plus the found effects"
-        held = {r.id for r in refitted.heldout + refitted.pulse_heldout}
-        note = "refitted with sysid's Calibrator, the found effects in its prior"
-        if held != set(calibration.heldout + calibration.pulse_heldout):
-            note += "; WARNING: the refit's held-out split differs from sysid's"
-        motions, _ = measure_motions(heldout, settings.differentiation)
-        return evaluate(refitted.plant, motions, heldout, settings), note
-
     @classmethod
     def report_html(cls, artefact) -> str:
         report = artefact.json("effects.json", DiscoveryReport)
         rows = "".join(
             f"<tr{BOLD if r.found else ''}><td>{r.rank}</td><td>{html.escape(r.name)}</td>"
             f"<td>{_fmt(r.coefficient)} {html.escape(r.unit)}</td><td>[{_fmt(r.low)}, {_fmt(r.high)}]</td>"
-            f"<td>{_pct(r.variance_explained)}</td><td>{_pct(r.heldout_improvement)}</td>"
+            f"<td>{_pct(r.variance_explained)}</td><td>{_pct(r.heldout_improvement)} (p {_fmt(r.heldout_p)})</td>"
             f"<td>{_fmt(r.p_value)} / {_fmt(r.q_value)}</td><td>{'yes' if r.found else ''}</td></tr>"
             for r in sorted(report.candidates, key=lambda r: r.rank) if r.excited
         )
         candidates = ("<h3>Candidate effects</h3><table><tr><th>rank</th><th>candidate</th><th>coefficient</th>"
                       "<th>interval</th><th>variance explained</th><th>held-out improvement</th><th>p / q</th>"
                       f"<th>found</th></tr>{rows}</table>")
+        replay = (f"<tr><td>replay error (median over throws)</td><td>{_fmt(report.before.replay_error)}</td>"
+                  f"<td>{_fmt(report.after.replay_error)}</td></tr>")
         axes = "".join(f"<tr><td>{a}</td><td>{_fmt(report.before.equation_rms.get(a))}</td>"
                        f"<td>{_fmt(report.after.equation_rms.get(a))}</td></tr>" for a in AXES)
         f8 = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v)}</td><td>{_fmt(report.after.table_f8.get(k))}</td></tr>"
                      for k, v in report.before.table_f8.items())
         errors = ("<h3>Held-out errors before and after</h3><table><tr><th>equation-error RMS</th><th>before</th>"
                   f"<th>after</th></tr>{axes}</table><table><tr><th>replay (Table F.8)</th><th>before</th>"
-                  f"<th>after</th></tr>{f8}</table><p>{html.escape(report.refit_note)}</p>")
+                  f"<th>after</th></tr>{replay}{f8}</table><p>{html.escape(report.refit_note)}</p>")
         return candidates + errors
+
+
+def after_adoption(params: DiscoverParams, discovery: Discovery, plant: PlantParams, calibration: CalibrationSummary,
+                   sysid_params: SysidParams, records, heldout, settings: DiscoverySettings) -> tuple[Evaluation, str]:
+    """The held-out errors after adoption: refitted with sysid's Calibrator, or the found effects alone."""
+    if not discovery.found:
+        return discovery.after, "nothing found: the plant is unchanged"
+    if not params.refit:
+        return discovery.after, "refit off: after = the calibrated plant plus the found effects"
+    prior = prior_plant(plant, calibration.estimates, sysid_params.parameters)
+    try:
+        refitted = refit(prior, discovery.found_specs, records, sysid_params.calibration, sysid_params.parameters)
+    except ValueError as exc:
+        return discovery.after, f"refit failed ({exc}); after = the calibrated plant plus the found effects"
+    held = {r.id for r in refitted.heldout + refitted.pulse_heldout}
+    note = "refitted with sysid's Calibrator, the found effects in its prior"
+    if held != set(calibration.heldout + calibration.pulse_heldout):
+        note += "; WARNING: the refit's held-out split differs from sysid's"
+    motions, _ = measure_motions(heldout, settings.differentiation)
+    return evaluate(refitted.plant, motions, heldout, settings), note
 
 
 def split_records(records: Sequence[ThrowRecord], calibration: CalibrationSummary, source: str
@@ -224,7 +228,7 @@ def _finite(value) -> float | None:
 
 
 def _errors(evaluation: Evaluation) -> Errors:
-    return Errors(replay_score=_finite(evaluation.replay_score),
+    return Errors(replay_error=_finite(evaluation.replay_error), replay_score=_finite(evaluation.replay_score),
                   equation_rms={k: _finite(v) for k, v in evaluation.equation_rms.items()},
                   table_f8={k: _finite(v) for k, v in evaluation.table_f8.items()})
 
@@ -234,8 +238,9 @@ def _row(r: CandidateResult) -> CandidateRow:
                         coefficient=_finite(r.coefficient), low=_finite(r.low), high=_finite(r.high),
                         p_value=_finite(r.p_value), q_value=_finite(r.q_value),
                         variance_explained=_finite(r.variance_explained), rank=r.rank,
-                        heldout_improvement=_finite(r.heldout_improvement),
-                        marginal_improvement=_finite(r.marginal_improvement), found=r.found, note=r.note)
+                        heldout_improvement=_finite(r.heldout_improvement), heldout_p=_finite(r.heldout_p),
+                        marginal_improvement=_finite(r.marginal_improvement), marginal_p=_finite(r.marginal_p),
+                        found=r.found, note=r.note)
 
 
 def build_report(discovery: Discovery, after: Evaluation, params: DiscoverParams, plant_id: str, note: str,
@@ -251,6 +256,7 @@ def build_report(discovery: Discovery, after: Evaluation, params: DiscoverParams
         refit=params.refit and bool(discovery.found), refit_note=note, noise=noise,
         train=[r.id for r in train], heldout=[r.id for r in heldout], skipped=discovery.skipped,
         settings={"fdr": params.attribution.fdr, "min_heldout_improvement": params.min_heldout_improvement,
+                  "heldout_alpha": params.heldout_alpha,
                   "bootstrap_draws": params.attribution.bootstrap_draws, "candidates": len(library)},
     )
 
@@ -261,8 +267,10 @@ def metrics(discovery: Discovery, after: Evaluation, n_train: int, n_heldout: in
         "found": list(discovery.found),
         "coefficients": {r.name: {"value": _finite(r.coefficient), "low": _finite(r.low), "high": _finite(r.high)}
                          for r in discovery.ranked if r.name in top},
-        "heldout_replay_error_before": _finite(discovery.before.replay_score),
-        "heldout_replay_error_after": _finite(after.replay_score),
+        "heldout_replay_error_before": _finite(discovery.before.replay_error),
+        "heldout_replay_error_after": _finite(after.replay_error),
+        "heldout_score_before": _finite(discovery.before.replay_score),
+        "heldout_score_after": _finite(after.replay_score),
         "equation_rms_before": {k: _finite(v) for k, v in discovery.before.equation_rms.items()},
         "equation_rms_after": {k: _finite(v) for k, v in after.equation_rms.items()},
         "n_train": n_train,
