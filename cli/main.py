@@ -14,6 +14,7 @@ from rich.console import Console
 from rich.table import Table
 
 from cli.progress import rich_progress
+from cli.discover import adopt_command, discover_app
 from cli.replay import replay_command
 from cli.twin import survey_command, throws_command, twin_app
 from nausicaa.core.artefact import load_artefact
@@ -30,6 +31,7 @@ app = typer.Typer(
 pipeline_app = typer.Typer(help="Keep dvc.yaml generated from pipeline.yaml.", no_args_is_help=True)
 app.add_typer(pipeline_app, name="pipeline")
 app.add_typer(twin_app, name="twin")
+app.add_typer(discover_app, name="discover")
 
 out = Console()
 err = Console(stderr=True, soft_wrap=True)
@@ -159,6 +161,7 @@ def pipeline_check() -> None:
 
 
 app.command("replay")(user_errors(replay_command))
+discover_app.command("adopt")(user_errors(adopt_command))
 twin_app.command("survey")(user_errors(survey_command))
 twin_app.command("throws")(user_errors(throws_command))
 

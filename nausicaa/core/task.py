@@ -68,6 +68,20 @@ class RunContext:
         target.write_text(text + "\n")
         return target
 
+    def write_csv(self, name: str, rows: list[dict]) -> Path:
+        """One row per dict, columns in the first row's key order (an empty table is one blank line)."""
+        import csv
+
+        target = self.path(name)
+        with open(target, "w", newline="") as handle:
+            if not rows:
+                handle.write("\n")
+                return target
+            writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+        return target
+
     def save_figure(self, name: str, figure: Any) -> Path:
         """Save a matplotlib figure reproducibly (no timestamps in the file)."""
         from nausicaa.core.figures import save_figure

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import html
 from collections.abc import Sequence
 from typing import Any
@@ -144,11 +143,11 @@ class Discover(Task):
         ctx.log(note)
         report = build_report(discovery, after, params, sysid.id, note, train, heldout)
         ctx.write_json("effects.json", report)
-        write_rows(ctx.path("candidates.csv"), [row.model_dump() for row in report.candidates])
+        ctx.write_csv("candidates.csv", [row.model_dump() for row in report.candidates])
         existing = list((sysid_params.plant or {}).get("effects", []))
         ctx.path("adopt.yaml").write_text(adoption_yaml(discovery.found_specs, existing, f"from sysid {sysid.id[:19]}"))
-        write_rows(ctx.path("residuals.csv"), residual_rows(discovery, after))
-        write_rows(ctx.path("replay_errors.csv"), replay_rows(discovery.before, after))
+        ctx.write_csv("residuals.csv", residual_rows(discovery, after))
+        ctx.write_csv("replay_errors.csv", replay_rows(discovery.before, after))
         ctx.save_figure("residuals.png", residual_figure(discovery.before.errors, after.errors,
                                                          "equation error, held-out throws", params.figure_throws))
         ctx.save_figure("coefficients.png", coefficient_figure(discovery.candidates, "candidate coefficients "
@@ -303,16 +302,6 @@ def replay_rows(before: Evaluation, after: Evaluation) -> list[dict]:
             row.update({f"e_{c}_after": _finite(ea[k, i]) for i, c in enumerate(CHANNELS)})
             rows.append(row)
     return rows
-
-
-def write_rows(path, rows: list[dict]) -> None:
-    with open(path, "w", newline="") as handle:
-        if not rows:
-            handle.write("\n")
-            return
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
 
 
 def _fmt(value) -> str:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import html
 from typing import Any
 
@@ -65,8 +64,8 @@ class SystemIdentification(Task):
         before, after = heldout_report(calibration, params.calibration.weights)
         ctx.write_json("plant.json", calibration.plant)
         ctx.write_json("calibration.json", summary(calibration, before, after))
-        write_rows(ctx.path("candidates.csv"), [c.row() for c in calibration.candidates])
-        write_rows(ctx.path("heldout.csv"), heldout_rows(calibration))
+        ctx.write_csv("candidates.csv", [c.row() for c in calibration.candidates])
+        ctx.write_csv("heldout.csv", heldout_rows(calibration))
         prior_replays = replay(calibration.heldout, calibration.prior_plant)
         fitted_replays = replay(calibration.heldout, calibration.plant)
         ctx.save_figure("replay_overlay.png", replay_overlay(prior_replays, fitted_replays, "held-out neutral launches"))
@@ -119,16 +118,6 @@ def heldout_rows(calibration: Calibration) -> list[dict]:
         row.update({f"{k}_after": v for k, v in record_metrics(fitted).items()})
         rows.append(row)
     return rows
-
-
-def write_rows(path, rows: list[dict]) -> None:
-    with open(path, "w", newline="") as handle:
-        if not rows:
-            handle.write("\n")
-            return
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
 
 
 def _rejected_upstream(throws) -> int:

@@ -11,7 +11,7 @@ cli = CliRunner()
 
 
 @pytest.mark.parametrize(
-    "command", [[], ["run"], ["status"], ["show"], ["report"], ["pipeline"], ["pipeline", "sync"], ["pipeline", "check"], ["twin"], ["twin", "survey"], ["twin", "throws"]]
+    "command", [[], ["run"], ["status"], ["show"], ["report"], ["pipeline"], ["pipeline", "sync"], ["pipeline", "check"], ["twin"], ["twin", "survey"], ["twin", "throws"], ["replay"], ["discover"], ["discover", "adopt"]]
 )
 def test_every_command_has_useful_help(command):
     result = cli.invoke(app, [*command, "--help"])
