@@ -11,6 +11,7 @@ from typing import Callable, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from cli.progress import rich_progress
@@ -51,7 +52,7 @@ def user_errors(command: Callable) -> Callable:
         try:
             return command(*args, **kwargs)
         except NausicaaError as exc:
-            err.print(f"[red]error:[/red] {exc}", highlight=False)
+            err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             err.print("[yellow]interrupted:[/yellow] no partial artefact was kept")
@@ -81,9 +82,9 @@ def run(
     if all_stages == (stage is not None):
         raise NausicaaError("give either a stage name or --all")
     if stage is not None:
-        runner.run(stage, force=force, log=lambda line: err.print(line, highlight=False))
+        runner.run(stage, force=force, log=lambda line: err.print(escape(line), highlight=False))
         return
-    results = runner.run_all(force=force, log=lambda line: err.print(line, highlight=False))
+    results = runner.run_all(force=force, log=lambda line: err.print(escape(line), highlight=False))
     failed = {name: result for name, result in results.items() if isinstance(result, NausicaaError)}
     done = len(results) - len(failed)
     err.print(f"{done} of {len(results)} stages up to date; not run: {', '.join(failed) or 'none'}")
