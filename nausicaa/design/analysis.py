@@ -85,7 +85,7 @@ def describe(z, params: SizingParams) -> DesignReport:
             total=o["J"], sink=o["J_sink"], mass=o["J_mass"], trim=o["J_trim"],
             wing_deflection=o["J_wing"], htail_deflection=o["J_htail"], roll_time=o["J_roll"],
         ),
-        turn=TurnRecord(**turn_check(o, clda, float(g.span), float(g.span_projected), float(g.wing_area), params).as_dict()),
+        turn=turn_check(o, clda, float(g.span), float(g.span_projected), float(g.wing_area), params),
     )
 
 

@@ -15,29 +15,11 @@ feasibility constraint of the sizing problem.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
 
 import numpy
 
 from nausicaa.design.params import SizingParams
-
-
-@dataclass(frozen=True)
-class TurnCheck:
-    turn_lift_coefficient: float
-    allowed_radius_m: float
-    radius_m: float
-    footprint_m: float
-    required_lateral_acceleration_mps2: float
-    lateral_acceleration_mps2: float
-    lateral_acceleration_margin_mps2: float
-    steady_roll_rate_radps: float
-    roll_time_constant_s: float
-    bank_after_entry_deg: float
-    bank_target_deg: float
-
-    def as_dict(self) -> dict[str, float]:
-        return asdict(self)
+from nausicaa.design.schema import TurnRecord
 
 
 def roll_entry_bank(p_ss: float, tau: float, ramp_time: float, entry_time: float, steps: int = 2000) -> float:
@@ -52,7 +34,7 @@ def roll_entry_bank(p_ss: float, tau: float, ramp_time: float, entry_time: float
     return phi
 
 
-def turn_check(outputs: dict[str, float], aileron_effectiveness: float, geometry_span: float, span_projected: float, wing_area: float, params: SizingParams) -> TurnCheck:
+def turn_check(outputs: dict[str, float], aileron_effectiveness: float, geometry_span: float, span_projected: float, wing_area: float, params: SizingParams) -> TurnRecord:
     mission, onboard = params.mission, params.onboard
     g, v = mission.gravity_mps2, mission.turn_speed_mps
     bank = math.radians(mission.bank_deg)
@@ -67,7 +49,7 @@ def turn_check(outputs: dict[str, float], aileron_effectiveness: float, geometry
     p_ss = -(aileron_effectiveness / outputs["Clp"]) * (2 * v / geometry_span) * deflection
     ramp = onboard.deflection_limit_deg / (params.robustness.rate_utilisation * onboard.servo_rate_dps)
     phi = roll_entry_bank(abs(p_ss), tau_turn, ramp, mission.bank_entry_s)
-    return TurnCheck(
+    return TurnRecord(
         turn_lift_coefficient=outputs["weight_N"] / (q_turn * wing_area),
         allowed_radius_m=allowed,
         radius_m=radius,
