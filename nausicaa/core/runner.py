@@ -83,7 +83,10 @@ class Runner:
             self.pipeline.task(stage)
         except StageNotImplemented:
             return StageStatus(stage, NOT_IMPLEMENTED)
-        manifest = read_manifest(self.pipeline.artefact_dir(stage))
+        try:
+            manifest = read_manifest(self.pipeline.artefact_dir(stage))
+        except ArtefactError as exc:
+            return StageStatus(stage, STALE, [f"manifest unreadable: {exc}"])
         if manifest is None:
             return StageStatus(stage, MISSING, ["no artefact yet"])
         ids = {name: status.artefact_id for name, status in known.items() if status.artefact_id}
@@ -148,7 +151,11 @@ class Runner:
         inputs = self._load_inputs(stage)
         expected = self.expected(stage, {self.pipeline.stage(stage).inputs[n]: a.id for n, a in inputs.items()})
         target = self.pipeline.artefact_dir(stage)
-        existing = read_manifest(target)
+        try:
+            existing = read_manifest(target)
+        except ArtefactError as exc:
+            log(f"{stage}: existing artefact is unreadable, rebuilding ({exc})")
+            existing = None
         if existing is not None and not force and not task_class.always_run:
             reasons = self._reasons_against(existing, expected)
             if not reasons:

@@ -199,3 +199,14 @@ def test_a_stage_reading_lab_data_goes_stale_when_that_data_changes(project, mon
     (data / "grid.csv").write_text("a,b\n1,3\n")
     status = runner_for(project).status()["independent"]
     assert status.state == "stale" and "data:lab changed" in status.reasons
+
+
+def test_a_corrupted_manifest_shows_as_stale_and_is_rebuilt(project):
+    build(project, "source")
+    (project / "artefacts/source/manifest.json").write_text("{not json")
+    status = runner_for(project).status()["source"]
+    assert status.state == "stale" and "manifest unreadable" in status.reasons[0]
+    lines: list[str] = []
+    runner_for(project).run("source", log=lines.append)
+    assert any("unreadable, rebuilding" in line for line in lines)
+    load_artefact(project / "artefacts/source")
