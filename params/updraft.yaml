@@ -23,10 +23,15 @@ search:
   search_starts: 2
   n_starts: 8
 
-# Residual GP: kernel and alpha_scale by grouped cross-validation (3 planes held out per fold,
-# validation WRMSE), then the marginal likelihood from n_starts starts. alpha_i is applied to the
-# standardised residual, as the thesis' figures require (see nausicaa/updraft/gp.py).
+# Residual GP: input set, kernel and alpha_scale by grouped cross-validation (3 planes held out per
+# fold, validation WRMSE), then the marginal likelihood from n_starts starts. Candidates within one
+# standard error of the best held-out WRMSE (paired over held-out planes) tie, and the tie goes to
+# the one that fits its training planes best. Inputs: "polar" is eq. 4.15; "polar_fan" adds the
+# nearest fan's centre, so that a multi-fan layout's fans are not aliased onto one polar pattern
+# (single-fan layouts try "polar" only). alpha_i is applied to the standardised residual, as the
+# thesis' figures require (see nausicaa/updraft/gp.py).
 gp:
+  inputs: [polar, polar_fan]
   kernels: [matern32, matern52, rbf, rq]
   alpha_scales: [1.0, 1.2]
   holdout_planes: 3

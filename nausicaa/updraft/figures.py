@@ -10,7 +10,6 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from nausicaa.updraft.fit import MODELS, LayoutFit
-from nausicaa.updraft.gp import polar_features
 
 MODEL_LABELS = {
     "measured": "measured",
@@ -34,7 +33,7 @@ def fitted_plane(fit: LayoutFit, model: str, k: int, xy: np.ndarray) -> np.ndarr
     w = fit.ring_model(base).evaluate(thetas[k], xy)
     if model == "gp":
         z = np.full(len(xy), fit.data.planes[k][1])
-        w = w + fit.gp.predict(polar_features(xy, z, fit.data.centres))
+        w = w + fit.gp_residual(xy, z)
     return w
 
 

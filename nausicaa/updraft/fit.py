@@ -8,8 +8,10 @@ The steps, for each layout in the measurements:
    every plane from a few starts; the setting with the lowest total
    SAE/SAE_best + WRMSE/WRMSE_best is selected (the thesis selects on "total SAE
    and WRMSE", section 4.3.2) and refitted from more starts;
-3. the residual GP's kernel and alpha_scale are chosen by grouped
-   cross-validation, holding out three planes per fold, on validation WRMSE;
+3. the residual GP's input set (eq. 4.15's polar inputs, or those and the nearest
+   fan's centre), kernel and alpha_scale are chosen by grouped cross-validation,
+   holding out three planes per fold, on validation WRMSE (near ties, within one
+   paired standard error, go to the better fit of the training planes: select_gp);
    the chosen GP is then fitted to every plane's harmonic residual;
 4. in-sample and leave-one-plane-out predictions of all four models: for a
    held-out plane the parametric models are interpolated over height from the
@@ -35,7 +37,7 @@ from nausicaa.updraft import metrics
 from nausicaa.updraft.annular import FitSettings, Loss, ModelName, RingModel, fit_plane
 from nausicaa.updraft.field import clamp_parameters, full_parameters
 from nausicaa.updraft.fluctuation import FluctuationSettings, assign_sigma, build_profiles
-from nausicaa.updraft.gp import KERNELS, FittedGP, KernelName, fit_gp, gp_with_params, polar_features
+from nausicaa.updraft.gp import INPUT_SETS, KERNELS, FittedGP, GPInputs, InputSet, KernelName, fit_gp, gp_with_params, input_sets, residual_inputs
 from nausicaa.updraft.height import HeightInterpolant
 from nausicaa.updraft.measurements import Measurements
 
@@ -139,6 +141,9 @@ class GPSearch(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    inputs: tuple[InputSet, ...] = Field(
+        INPUT_SETS, min_length=1, description="GP input sets: eq. 4.15 polar, or polar and the nearest fan's centre"
+    )
     kernels: tuple[KernelName, ...] = Field(KERNELS, min_length=1)
     alpha_scales: tuple[float, ...] = Field((1.0, 1.2), min_length=1)
     holdout_planes: int = Field(3, ge=1)
@@ -280,7 +285,7 @@ def cv_folds(n_planes: int, holdout: int, n_folds: int, seed: int) -> list[tuple
 
 @dataclass(frozen=True)
 class GPJob:
-    features: np.ndarray
+    features: GPInputs
     residual: np.ndarray
     sigma: np.ndarray
     train: np.ndarray  # bool mask
@@ -296,7 +301,7 @@ class GPJob:
 def _gp_job(job: GPJob) -> tuple[np.ndarray, np.ndarray, float]:
     """Fit on the training mask; return (log params, mean residual prediction at every point, log likelihood)."""
     gp = fit_gp(
-        job.features[job.train],
+        job.features.points(job.train),
         job.residual[job.train],
         job.sigma[job.train],
         job.kernel,
@@ -321,10 +326,13 @@ class SearchRow(BaseModel):
     loss: str = ""
     f_scale: tuple[float, ...] = ()
     gamma: tuple[float, ...] = ()
+    inputs: str = ""
     kernel: str = ""
     alpha_scale: float | None = None
     sae: float
     wrmse: float
+    train_wrmse: float | None = None  # GP rows: WRMSE on the cross-validation fits' training planes
+    tied: bool | None = None  # GP rows: within one standard error of the best held-out WRMSE
     score: float
     selected: bool = False
 
@@ -335,12 +343,17 @@ class LayoutFit:
 
     data: LayoutData
     parametric: dict[str, tuple[FitSettings, np.ndarray]]  # model -> (selected settings, thetas (K, P))
+    gp_inputs: InputSet
     gp_kernel: KernelName
     gp_alpha_scale: float
     gp: FittedGP
     in_sample: dict[str, np.ndarray]  # model -> prediction at every point
     left_out: dict[str, np.ndarray]
     search: list[SearchRow]
+
+    def gp_residual(self, xy: np.ndarray, z_fan: np.ndarray, return_std: bool = False):
+        """The GP's residual mean (and standard deviation) at points (x, y) and heights above the outlet."""
+        return self.gp.predict(residual_inputs(xy, z_fan, self.data.centres, self.gp_inputs), return_std=return_std)
 
     def ring_model(self, name: str) -> RingModel:
         settings, _ = self.parametric[name]
@@ -371,18 +384,18 @@ def fit_layouts(measurements: Measurements, config: FitConfig, mapper: Mapper = 
     final = _final_gps(datas, parametric, gp_choice, config, mapper)
     left_out_gp = _left_out_gps(datas, parametric, gp_choice, final, config, mapper)
     for name, data in datas.items():
-        kernel, alpha_scale = gp_choice[name]
+        inputs, kernel, alpha_scale = gp_choice[name]
         in_sample, left_out = {}, {}
         for model in PARAMETRIC:
             settings, thetas = parametric[name][model]
             ring = RingModel.named(model, data.centres, harmonic_order(settings, model))
             in_sample[model] = predict_in_sample(data, ring, thetas)
             left_out[model] = predict_left_out(data, ring, thetas)
-        in_sample["gp"] = in_sample["harmonic"] + final[name].predict(polar_features(data.xy, data.z_fan, data.centres))
         left_out["gp"] = left_out["harmonic"] + left_out_gp[name]
         fits[name] = LayoutFit(
             data=data,
             parametric=parametric[name],
+            gp_inputs=inputs,
             gp_kernel=kernel,
             gp_alpha_scale=alpha_scale,
             gp=final[name],
@@ -390,6 +403,7 @@ def fit_layouts(measurements: Measurements, config: FitConfig, mapper: Mapper = 
             left_out=left_out,
             search=search_rows[name] + gp_rows[name],
         )
+        in_sample["gp"] = in_sample["harmonic"] + fits[name].gp_residual(data.xy, data.z_fan)
     return fits
 
 
@@ -434,50 +448,112 @@ def _residuals(data: LayoutData, parametric) -> np.ndarray:
     return data.w - predict_in_sample(data, ring, thetas)
 
 
+def _gp_candidates(gp: GPSearch, n_fans: int) -> list[tuple[InputSet, KernelName, float]]:
+    return list(itertools.product(input_sets(gp.inputs, n_fans), gp.kernels, gp.alpha_scales))
+
+
 def _select_kernels(datas, parametric, config: FitConfig, mapper: Mapper):
+    """(inputs, kernel, alpha_scale) per layout by grouped cross-validation (see select_gp)."""
+    candidates = {name: _gp_candidates(config.gp, len(data.centres)) for name, data in datas.items()}
+    jobs, keys = _cv_jobs(datas, parametric, candidates, config)
+    results = mapper(_gp_job, jobs, "GP kernel cross-validation")
+    choice, rows = {}, {}
+    for name, data in datas.items():
+        if len(candidates[name]) == 1:  # nothing to choose: no cross-validation (recorded as NaN)
+            choice[name] = candidates[name][0]
+            rows[name] = [_gp_row(name, choice[name], CVScore(np.nan, np.nan, np.nan, np.nan), True, True)]
+            continue
+        residual = _residuals(data, parametric)
+        folds: dict[tuple, list[tuple[int, np.ndarray, np.ndarray]]] = {}
+        for (n, candidate, fold, train), (_, prediction, _) in zip(keys, results):
+            if n == name:
+                folds.setdefault(candidate, []).append((fold, train, prediction - residual))
+        scores = {candidate: cv_score(entries, data.sigma, data.plane) for candidate, entries in folds.items()}
+        choice[name], tied = select_gp(scores)
+        rows[name] = [_gp_row(name, key, score, key == choice[name], key in tied) for key, score in scores.items()]
+    return choice, rows
+
+
+def _cv_jobs(datas, parametric, candidates, config: FitConfig) -> tuple[list[GPJob], list[tuple]]:
+    """One GP fit per layout with a choice to make x fold x candidate; keys (layout, candidate, fold, train mask)."""
     gp = config.gp
-    if len(gp.kernels) * len(gp.alpha_scales) == 1:  # nothing to choose: no cross-validation (recorded as NaN)
-        only = (gp.kernels[0], gp.alpha_scales[0])
-        rows = {name: [SearchRow(layout=name, model="gp", kernel=only[0], alpha_scale=only[1], sae=np.nan, wrmse=np.nan,
-                                 score=np.nan, selected=True)] for name in datas}
-        return {name: only for name in datas}, rows
     jobs, keys = [], []
     for name, data in datas.items():
-        features = polar_features(data.xy, data.z_fan, data.centres)
+        if len(candidates[name]) == 1:
+            continue
         residual = _residuals(data, parametric)
         plane_index = np.array([[p for p, _ in data.planes].index(label) for label in data.plane])
         for fold, held in enumerate(cv_folds(len(data.planes), gp.holdout_planes, gp.cv_folds, config.seed)):
             train = ~np.isin(plane_index, held)
-            for kernel in gp.kernels:
-                for alpha_scale in gp.alpha_scales:
-                    jobs.append(GPJob(features, residual, data.sigma, train, kernel, alpha_scale, gp.cv_n_starts,
-                                      config.seed + fold, gp.standardise_target, gp.max_iter))
-                    keys.append((name, kernel, alpha_scale, ~train, residual))
-    results = mapper(_gp_job, jobs, "GP kernel cross-validation")
-    choice, rows = {}, {name: [] for name in datas}
-    for name, data in datas.items():
-        candidates = {}
-        for (n, kernel, alpha_scale, held, residual), (_, prediction, _) in zip(keys, results):
-            if n != name:
-                continue
-            errors, sigmas = candidates.setdefault((kernel, alpha_scale), ([], []))
-            errors.append(prediction[held] - residual[held])
-            sigmas.append(data.sigma[held])
-        totals = {key: (metrics.sae(np.concatenate(e)), metrics.wrmse(np.concatenate(e), np.concatenate(s))) for key, (e, s) in candidates.items()}
-        best = min(totals, key=lambda key: totals[key][1])
-        choice[name] = best
-        for (kernel, alpha_scale), (sae, wrmse) in totals.items():
-            rows[name].append(SearchRow(layout=name, model="gp", kernel=kernel, alpha_scale=alpha_scale, sae=sae,
-                                        wrmse=wrmse, score=wrmse, selected=(kernel, alpha_scale) == best))
-    return choice, rows
+            for inputs, kernel, alpha_scale in candidates[name]:
+                features = residual_inputs(data.xy, data.z_fan, data.centres, inputs)
+                jobs.append(GPJob(features, residual, data.sigma, train, kernel, alpha_scale, gp.cv_n_starts,
+                                  config.seed + fold, gp.standardise_target, gp.max_iter))
+                keys.append((name, (inputs, kernel, alpha_scale), fold, train))
+    return jobs, keys
+
+
+@dataclass(frozen=True)
+class CVScore:
+    """A GP candidate's grouped cross-validation: held-out and training errors, and per-block terms."""
+
+    sae: float
+    wrmse: float  # held-out, pooled over folds
+    train_wrmse: float  # on the training planes of the same fits, pooled over folds
+    block_sse: np.ndarray  # weighted squared error per (fold, held-out plane) block / total weight
+
+
+def cv_score(entries: list[tuple[int, np.ndarray, np.ndarray]], sigma: np.ndarray, plane: np.ndarray) -> CVScore:
+    held_errors, held_sigmas, train_errors, train_sigmas, blocks = [], [], [], [], []
+    for _, train, error in sorted(entries, key=lambda entry: entry[0]):
+        held = ~train
+        held_errors.append(error[held])
+        held_sigmas.append(sigma[held])
+        train_errors.append(error[train])
+        train_sigmas.append(sigma[train])
+        for label in np.unique(plane[held]):
+            rows = held & (plane == label)
+            blocks.append(np.sum((error[rows] / sigma[rows]) ** 2))
+    held_error, held_sigma = np.concatenate(held_errors), np.concatenate(held_sigmas)
+    return CVScore(
+        sae=metrics.sae(held_error),
+        wrmse=metrics.wrmse(held_error, held_sigma),
+        train_wrmse=metrics.wrmse(np.concatenate(train_errors), np.concatenate(train_sigmas)),
+        block_sse=np.asarray(blocks) / np.sum(held_sigma**-2.0),
+    )
+
+
+def select_gp(scores: dict[tuple, CVScore]) -> tuple[tuple, set[tuple]]:
+    """The lowest held-out WRMSE, with a paired one-standard-error rule for near ties.
+
+    Held-out planes often cannot tell GP candidates apart (validation WRMSE within 1%). A
+    candidate ties with the best when its excess held-out WRMSE^2, paired block by block
+    (fold x held-out plane), is within one standard error of that paired difference; among
+    the tied candidates the one that fits its training planes best is taken, since the
+    surrogate's first job is to reproduce the measured planes and cross-validation has
+    already shown it generalises no worse. Returns (choice, tied set).
+    """
+    best = min(scores, key=lambda key: scores[key].wrmse)
+    tied = {best}
+    for key, score in scores.items():
+        difference = (score.block_sse - scores[best].block_sse) * len(score.block_sse)
+        if len(difference) > 1 and difference.mean() <= difference.std(ddof=1) / np.sqrt(len(difference)):
+            tied.add(key)
+    return min(tied, key=lambda key: scores[key].train_wrmse), tied
+
+
+def _gp_row(layout: str, candidate: tuple[InputSet, KernelName, float], score: CVScore, selected: bool, tied: bool) -> SearchRow:
+    inputs, kernel, alpha_scale = candidate
+    return SearchRow(layout=layout, model="gp", inputs=inputs, kernel=kernel, alpha_scale=alpha_scale, sae=score.sae,
+                     wrmse=score.wrmse, train_wrmse=score.train_wrmse, tied=tied, score=score.wrmse, selected=selected)
 
 
 def _final_gps(datas, parametric, choice, config: FitConfig, mapper: Mapper) -> dict[str, FittedGP]:
     gp = config.gp
     jobs = []
     for name, data in datas.items():
-        kernel, alpha_scale = choice[name]
-        features = polar_features(data.xy, data.z_fan, data.centres)
+        inputs, kernel, alpha_scale = choice[name]
+        features = residual_inputs(data.xy, data.z_fan, data.centres, inputs)
         jobs.append(GPJob(features, _residuals(data, parametric), data.sigma, np.ones(len(data.w), bool), kernel,
                           alpha_scale, gp.n_starts, config.seed, gp.standardise_target, gp.max_iter))
     results = mapper(_gp_job, jobs, "GP fit")
@@ -491,8 +567,8 @@ def _left_out_gps(datas, parametric, choice, final, config: FitConfig, mapper: M
     gp = config.gp
     jobs, keys = [], []
     for name, data in datas.items():
-        kernel, alpha_scale = choice[name]
-        features = polar_features(data.xy, data.z_fan, data.centres)
+        inputs, kernel, alpha_scale = choice[name]
+        features = residual_inputs(data.xy, data.z_fan, data.centres, inputs)
         residual = _residuals(data, parametric)
         for plane, _ in data.planes:
             train = ~data.rows(plane)

@@ -4,7 +4,9 @@ The GP models w_res = w_measured - w_HAG over standardised polar inputs about th
 nearest fan, phi = [r, cos theta, sin theta, z_fan] (eq. 4.15), with an ARD kernel
 plus white noise (eq. 4.18) and a per-sample noise alpha_i = max(alpha_scale
 sigma_i^2, 1e-8) (eq. 4.16). Kernel hyper-parameters maximise the log marginal
-likelihood (eq. 4.19) from several starts.
+likelihood (eq. 4.19) from several starts. For multi-fan layouts a second input set,
+"polar_fan", adds the nearest fan's centre (see residual_inputs); the stage chooses
+between the two by the same grouped cross-validation that chooses the kernel.
 
 Units of the noise. As scikit-learn's GaussianProcessRegressor does with
 ``normalize_y=True``, the target is standardised before the fit and alpha_i is
@@ -28,6 +30,7 @@ from typing import Literal
 
 import numpy as np
 import numba
+from scipy import sparse
 from scipy.linalg import lapack, solve_triangular
 from scipy.optimize import minimize
 
@@ -35,6 +38,8 @@ from nausicaa.updraft.annular import CENTRE_TOLERANCE_M
 
 KernelName = Literal["matern32", "matern52", "rbf", "rq"]
 KERNELS: tuple[KernelName, ...] = ("matern32", "matern52", "rbf", "rq")
+InputSet = Literal["polar", "polar_fan"]
+INPUT_SETS: tuple[InputSet, ...] = ("polar", "polar_fan")
 NOISE_FLOOR = 1e-8  # the floor of alpha_i, eq. 4.16
 
 # Bounds of the hyper-parameters (natural units; optimised in log space).
@@ -49,18 +54,112 @@ RQ_SHAPE_BOUNDS = (1e-2, 1e2)
 
 def polar_features(xy: np.ndarray, z_fan: np.ndarray, centres: np.ndarray) -> np.ndarray:
     """[r, cos theta, sin theta, z_fan] about each point's nearest fan (eqs. 4.1, 4.2, 4.15), (M, 4)."""
+    centres = np.asarray(centres, dtype=float)
+    nearest = np.argmin(_distances(xy, centres), axis=1)
+    return _polar_about(np.asarray(xy, dtype=float), np.asarray(z_fan, dtype=float), centres[nearest])
+
+
+def _distances(xy: np.ndarray, centres: np.ndarray) -> np.ndarray:
     offset = np.asarray(xy, dtype=float)[:, None, :] - np.asarray(centres, dtype=float)[None, :, :]
-    distance = np.hypot(offset[..., 0], offset[..., 1])
-    nearest = np.argmin(distance, axis=1)
-    rows = np.arange(len(nearest))
-    r = distance[rows, nearest]
-    dx, dy = offset[rows, nearest, 0], offset[rows, nearest, 1]
+    return np.hypot(offset[..., 0], offset[..., 1])
+
+
+def _polar_about(xy: np.ndarray, z_fan: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """[r, cos theta, sin theta, z_fan] of each point about its own centre (rows of `centre`)."""
+    dx, dy = xy[:, 0] - centre[:, 0], xy[:, 1] - centre[:, 1]
+    r = np.hypot(dx, dy)
     # At the fan centre the azimuth is undefined: take theta = 0 there, and within rounding of it.
-    centre = r < CENTRE_TOLERANCE_M
-    safe = np.where(centre, 1.0, r)
-    cos = np.where(centre, 1.0, dx / safe)
-    sin = np.where(centre, 0.0, dy / safe)
-    return np.column_stack([np.where(centre, 0.0, r), cos, sin, np.asarray(z_fan, dtype=float)])
+    at_centre = r < CENTRE_TOLERANCE_M
+    safe = np.where(at_centre, 1.0, r)
+    return np.column_stack([np.where(at_centre, 0.0, r), np.where(at_centre, 1.0, dx / safe), np.where(at_centre, 0.0, dy / safe), z_fan])
+
+
+@dataclass(frozen=True)
+class GPInputs:
+    """The inputs of n_points points as weighted virtual inputs.
+
+    The GP's value at point m is the sum, over the virtual inputs v with owner[v] = m, of
+    weight[v] g(x[v]): a linear map of one GP, so again a GP, with covariance S K0 S^T
+    (S[owner[v], v] = weight[v]). Eq. 4.15's inputs are the direct case (one virtual input
+    of weight 1 per point). Virtual inputs are sorted by owner.
+    """
+
+    x: np.ndarray  # (V, D) raw inputs
+    owner: np.ndarray  # (V,) point index
+    weight: np.ndarray  # (V,)
+    n_points: int
+
+    @classmethod
+    def direct(cls, x: np.ndarray) -> "GPInputs":
+        x = np.asarray(x, dtype=float)
+        return cls(x, np.arange(len(x)), np.ones(len(x)), len(x))
+
+    @property
+    def is_direct(self) -> bool:
+        return len(self.x) == self.n_points
+
+    def spread(self) -> sparse.csr_matrix:
+        """S, (n_points, V)."""
+        return sparse.csr_matrix((self.weight, (self.owner, np.arange(len(self.x)))), shape=(self.n_points, len(self.x)))
+
+    def points(self, mask: np.ndarray) -> "GPInputs":
+        """The inputs of the points where mask is True, renumbered."""
+        renumber = np.cumsum(mask) - 1
+        keep = mask[self.owner]
+        return GPInputs(self.x[keep], renumber[self.owner[keep]], self.weight[keep], int(mask.sum()))
+
+    def chunks(self, size: int):
+        """(first point, GPInputs of the next `size` points) over all points."""
+        for first in range(0, self.n_points, size):
+            last = min(first + size, self.n_points)
+            lo, hi = np.searchsorted(self.owner, [first, last])
+            yield first, GPInputs(self.x[lo:hi], self.owner[lo:hi] - first, self.weight[lo:hi], last - first)
+
+
+def as_inputs(value) -> GPInputs:
+    return value if isinstance(value, GPInputs) else GPInputs.direct(value)
+
+
+def residual_inputs(xy: np.ndarray, z_fan: np.ndarray, centres: np.ndarray, inputs: InputSet) -> GPInputs:
+    """The GP's inputs: "polar" (eq. 4.15) or "polar_fan".
+
+    Eq. 4.15 maps every fan of a multi-fan layout onto the same (r, theta, z): residuals
+    of different fans at the same polar position look like one noisy function, and the
+    marginal likelihood explains most of them as white noise. "polar_fan" appends the
+    fan's centre (x_f, y_f), so that the ARD kernel can tell fans apart and decide by its
+    length scales how much they share. A hard nearest-fan assignment would then make the
+    residual jump along the boundaries between fans (by up to 0.5 m/s on the thesis'
+    four-fan grid), so near a boundary a point blends its fans' values with a smooth
+    partition of unity (fan_blend). For a single fan both sets are eq. 4.15's.
+    """
+    xy, z_fan, centres = np.asarray(xy, dtype=float), np.asarray(z_fan, dtype=float), np.asarray(centres, dtype=float)
+    if inputs == "polar" or len(centres) == 1:
+        return GPInputs.direct(polar_features(xy, z_fan, centres))
+    weights = fan_blend(xy, centres)
+    owner, fan = np.nonzero(weights)  # row-major: sorted by owner
+    polar = _polar_about(xy[owner], z_fan[owner], centres[fan])
+    return GPInputs(np.column_stack([polar, centres[fan]]), owner, weights[owner, fan], len(xy))
+
+
+BLEND_BAND_M = 0.4  # fans blend where their distances differ by less than this (survey spacing: 0.4 m)
+
+
+def fan_blend(xy: np.ndarray, centres: np.ndarray, band_m: float = BLEND_BAND_M) -> np.ndarray:
+    """Weights (M, F) summing to 1: the nearest fan alone, except within band_m of a tie in distance.
+
+    phi_f = max(0, 1 - (r_f - r_nearest) / band)^2, normalised; continuous, with a continuous
+    gradient, in (x, y).
+    """
+    distance = _distances(xy, centres)
+    phi = np.clip(1.0 - (distance - distance.min(axis=1, keepdims=True)) / band_m, 0.0, 1.0) ** 2
+    return phi / phi.sum(axis=1, keepdims=True)
+
+
+def input_sets(candidates: tuple[InputSet, ...], n_fans: int) -> tuple[InputSet, ...]:
+    """The distinct input sets among `candidates` for a layout of n_fans (one fan: "polar_fan" is "polar")."""
+    if n_fans > 1:
+        return candidates
+    return ("polar",) if candidates else ()
 
 
 @dataclass(frozen=True)
@@ -122,6 +221,12 @@ class Kernel:
         _cross(np.ascontiguousarray(a, dtype=float), np.ascontiguousarray(b, dtype=float), *self._arguments(log_params), out)
         return out
 
+    def paired(self, a: np.ndarray, b: np.ndarray, log_params: np.ndarray) -> np.ndarray:
+        """sigma_c^2 k_nu(a_i, b_i) row by row, (len a,)."""
+        out = np.empty(len(a))
+        _paired(np.ascontiguousarray(a, dtype=float), np.ascontiguousarray(b, dtype=float), *self._arguments(log_params), out)
+        return out
+
     def gradient(self, x: np.ndarray, log_params: np.ndarray, alpha: np.ndarray, inverse_lower: np.ndarray) -> np.ndarray:
         """0.5 tr((alpha alpha^T - K^-1) dK/dlog theta) for every parameter but the white noise."""
         out = np.zeros(self.n_params - 1)
@@ -168,6 +273,16 @@ def _cross(a, b, inv_length, variance, kind, shape, out):  # pragma: no cover - 
 
 
 @numba.njit(cache=True)
+def _paired(a, b, inv_length, variance, kind, shape, out):  # pragma: no cover - compiled
+    for i in range(a.shape[0]):
+        q2 = 0.0
+        for d in range(a.shape[1]):
+            t = (a[i, d] - b[i, d]) * inv_length[d]
+            q2 += t * t
+        out[i] = variance * _correlation(q2, kind, shape)
+
+
+@numba.njit(cache=True)
 def _gradient(x, inv_length, variance, kind, shape, alpha, inverse, out):  # pragma: no cover - compiled
     # inverse holds K^-1 in its lower triangle (i >= j); each off-diagonal pair counts twice.
     n, dim = x.shape
@@ -204,14 +319,23 @@ def _factor(K: np.ndarray) -> np.ndarray | None:
     return factor if info == 0 else None
 
 
+def _covariance(kernel: Kernel, log_params: np.ndarray, inputs: GPInputs, noise: np.ndarray) -> np.ndarray:
+    """K_y = S K0 S^T + diag(alpha_i + sigma_w^2) over the points (eq. 4.17)."""
+    K = kernel.cross(inputs.x, inputs.x, log_params)
+    if not inputs.is_direct:
+        spread = inputs.spread()
+        K = np.asarray((spread @ (spread @ K).T).T)
+    K[np.diag_indices_from(K)] += noise + float(np.exp(log_params[-1]))
+    return K
+
+
 def log_marginal_likelihood(
-    kernel: Kernel, log_params: np.ndarray, x: np.ndarray, y: np.ndarray, noise: np.ndarray
+    kernel: Kernel, log_params: np.ndarray, inputs: GPInputs, y: np.ndarray, noise: np.ndarray
 ) -> tuple[float, np.ndarray]:
-    """Eq. 4.19 and its gradient in log-parameter space."""
+    """Eq. 4.19 and its gradient in log-parameter space (inputs standardised)."""
+    inputs = as_inputs(inputs)
     white = float(np.exp(log_params[-1]))
-    K = kernel.cross(x, x, log_params)
-    K[np.diag_indices_from(K)] += noise + white
-    L = _factor(K)
+    L = _factor(_covariance(kernel, log_params, inputs, noise))
     if L is None:
         return -np.inf, np.zeros_like(log_params)
     alpha, _ = lapack.dpotrs(L, y, lower=1)
@@ -219,8 +343,14 @@ def log_marginal_likelihood(
     inverse, info = lapack.dpotri(L, lower=1)
     if info != 0:
         return -np.inf, np.zeros_like(log_params)
-    gradient = kernel.gradient(x, log_params, alpha, inverse)
     white_gradient = 0.5 * white * float(np.sum(alpha**2) - np.sum(np.diag(inverse)))
+    if not inputs.is_direct:
+        # tr((a a^T - K^-1) S dK0 S^T) = tr((S^T a a^T S - S^T K^-1 S) dK0): the same sum over virtual inputs.
+        spread = inputs.spread()
+        full = np.tril(inverse) + np.tril(inverse, -1).T
+        alpha = spread.T @ alpha
+        inverse = np.asfortranarray(spread.T @ (spread.T @ full).T)
+    gradient = kernel.gradient(inputs.x, log_params, alpha, inverse)
     return lml, np.append(gradient, white_gradient)
 
 
@@ -231,7 +361,7 @@ class FittedGP:
     kernel: Kernel
     log_params: np.ndarray
     standardiser: Standardiser
-    x: np.ndarray  # standardised training inputs
+    inputs: GPInputs  # standardised training inputs
     noise: np.ndarray  # alpha_i, in the units of the (possibly standardised) target
     y_mean: float
     y_scale: float
@@ -239,25 +369,41 @@ class FittedGP:
     cholesky: np.ndarray = field(repr=False)
     weights: np.ndarray = field(repr=False)
 
-    def predict(self, features: np.ndarray, return_std: bool = False, chunk: int = 8192):
-        """Residual mean (and standard deviation) at raw polar features (M, 4), eq. 4.20."""
-        x = self.standardiser(np.asarray(features, dtype=float))
-        means, stds = [], []
+    def predict(self, inputs, return_std: bool = False, chunk: int = 8192):
+        """Residual mean (and standard deviation) at raw inputs (GPInputs, or an (M, D) array of direct ones), eq. 4.20."""
+        query = as_inputs(inputs)
+        query = GPInputs(self.standardiser(query.x), query.owner, query.weight, query.n_points)
+        train_spread = self.inputs.spread()
+        virtual_weights = train_spread.T @ self.weights
         p = self.kernel.unpack(self.log_params)
-        prior_variance = float(p["signal_variance"] + p["white_noise"])  # k(phi*, phi*) includes the white term
-        for start in range(0, len(x), chunk):
-            k_star = self.kernel.cross(x[start : start + chunk], self.x, self.log_params)
-            means.append(k_star @ self.weights)
+        means, stds = [], []
+        for _, part in query.chunks(chunk):
+            k0 = self.kernel.cross(part.x, self.inputs.x, self.log_params)
+            means.append(np.bincount(part.owner, part.weight * (k0 @ virtual_weights), minlength=part.n_points))
             if return_std:
+                k_star = part.spread() @ np.asarray((train_spread @ k0.T).T)  # (points, training points)
                 v = solve_triangular(self.cholesky, k_star.T, lower=True, check_finite=False)
-                stds.append(np.sqrt(np.maximum(prior_variance - np.sum(v**2, axis=0), 0.0)))
+                prior = self._prior_variance(part) + float(p["white_noise"])  # k(phi*, phi*) includes the white term
+                stds.append(np.sqrt(np.maximum(prior - np.sum(v**2, axis=0), 0.0)))
         mean = self.y_mean + self.y_scale * np.concatenate(means) if means else np.zeros(0)
         if not return_std:
             return mean
         return mean, self.y_scale * (np.concatenate(stds) if stds else np.zeros(0))
 
+    def _prior_variance(self, query: GPInputs) -> np.ndarray:
+        """sum over pairs (u, v) of one point's virtual inputs of w_u w_v k0(x_u, x_v)."""
+        variance = float(self.kernel.unpack(self.log_params)["signal_variance"])
+        prior = np.bincount(query.owner, query.weight**2 * variance, minlength=query.n_points)
+        for offset in range(1, len(query.x)):
+            u = np.flatnonzero(query.owner[offset:] == query.owner[:-offset])
+            if len(u) == 0:
+                break  # virtual inputs are sorted by owner: no pair is further apart
+            k0 = self.kernel.paired(query.x[u], query.x[u + offset], self.log_params)
+            prior += np.bincount(query.owner[u], 2.0 * query.weight[u] * query.weight[u + offset] * k0, minlength=query.n_points)
+        return prior
+
     def hyperparameters(self) -> dict[str, float | list[float]]:
-        """The thesis' theta = (sigma_c, l_r, l_cos, l_sin, l_z, sigma_w), plus the rq shape."""
+        """The thesis' theta = (sigma_c, l_r, l_cos, l_sin, l_z, sigma_w), then l_xf, l_yf, plus the rq shape."""
         p = self.kernel.unpack(self.log_params)
         out = {
             "sigma_c": float(np.sqrt(p["signal_variance"])),
@@ -275,7 +421,7 @@ def noise_variances(sigma: np.ndarray, alpha_scale: float) -> np.ndarray:
 
 
 def fit_gp(
-    features: np.ndarray,
+    features,
     residual: np.ndarray,
     sigma: np.ndarray,
     kernel: KernelName,
@@ -286,19 +432,17 @@ def fit_gp(
     initial: np.ndarray | None = None,
     max_iter: int = 200,
 ) -> FittedGP:
-    """Maximise the log marginal likelihood from `n_starts` starts (the first at `initial` if given)."""
-    features = np.asarray(features, dtype=float)
-    residual = np.asarray(residual, dtype=float)
-    standardiser = Standardiser.fitted(features)
-    x = standardiser(features)
-    y_mean, y_scale = (float(residual.mean()), float(residual.std()) or 1.0) if standardise_target else (0.0, 1.0)
-    y = (residual - y_mean) / y_scale
+    """Maximise the log marginal likelihood from `n_starts` starts (the first at `initial` if given).
+
+    `features`: GPInputs, or an (M, D) array of direct inputs.
+    """
+    standardiser, inputs, y, y_mean, y_scale = _prepared(features, residual, standardise_target)
     noise = noise_variances(sigma, alpha_scale)
-    spec = Kernel(kernel, dim=x.shape[1])
+    spec = Kernel(kernel, dim=inputs.x.shape[1])
     bounds = spec.bounds()
 
     def objective(log_params):
-        value, gradient = log_marginal_likelihood(spec, log_params, x, y, noise)
+        value, gradient = log_marginal_likelihood(spec, log_params, inputs, y, noise)
         if not np.isfinite(value):
             return 1e25, np.zeros_like(log_params)
         return -value, -gradient
@@ -308,11 +452,11 @@ def fit_gp(
         result = minimize(objective, start, jac=True, method="L-BFGS-B", bounds=bounds, options={"maxiter": max_iter, "ftol": 1e-7})
         if result.fun < best_value:
             best_params, best_value = result.x, float(result.fun)
-    return _condition(spec, best_params, standardiser, x, y, noise, y_mean, y_scale)
+    return _condition(spec, best_params, standardiser, inputs, y, noise, y_mean, y_scale)
 
 
 def gp_with_params(
-    features: np.ndarray,
+    features,
     residual: np.ndarray,
     sigma: np.ndarray,
     kernel: KernelName,
@@ -321,14 +465,19 @@ def gp_with_params(
     standardise_target: bool = True,
 ) -> FittedGP:
     """A GP conditioned on data with given hyper-parameters (no optimisation)."""
-    features = np.asarray(features, dtype=float)
+    standardiser, inputs, y, y_mean, y_scale = _prepared(features, residual, standardise_target)
+    spec = Kernel(kernel, dim=inputs.x.shape[1])
+    return _condition(spec, np.asarray(log_params, float), standardiser, inputs, y, noise_variances(sigma, alpha_scale), y_mean, y_scale)
+
+
+def _prepared(features, residual, standardise_target: bool):
+    """(standardiser, standardised inputs, standardised target, its mean and scale)."""
+    raw = as_inputs(features)
+    standardiser = Standardiser.fitted(raw.x)
+    inputs = GPInputs(standardiser(raw.x), raw.owner, raw.weight, raw.n_points)
     residual = np.asarray(residual, dtype=float)
-    standardiser = Standardiser.fitted(features)
     y_mean, y_scale = (float(residual.mean()), float(residual.std()) or 1.0) if standardise_target else (0.0, 1.0)
-    spec = Kernel(kernel, dim=features.shape[1])
-    x = standardiser(features)
-    y = (residual - y_mean) / y_scale
-    return _condition(spec, np.asarray(log_params, float), standardiser, x, y, noise_variances(sigma, alpha_scale), y_mean, y_scale)
+    return standardiser, inputs, (residual - y_mean) / y_scale, y_mean, y_scale
 
 
 def _starts(spec: Kernel, n_starts: int, rng: np.random.Generator, initial: np.ndarray | None) -> list[np.ndarray]:
@@ -348,12 +497,10 @@ def _starts(spec: Kernel, n_starts: int, rng: np.random.Generator, initial: np.n
     return [np.clip(start, lo, hi) for start in starts]
 
 
-def _condition(spec, log_params, standardiser, x, y, noise, y_mean, y_scale) -> FittedGP:
-    K = spec.cross(x, x, log_params)
-    K[np.diag_indices_from(K)] += noise + float(np.exp(log_params[-1]))
-    L = _factor(K)
+def _condition(spec, log_params, standardiser, inputs: GPInputs, y, noise, y_mean, y_scale) -> FittedGP:
+    L = _factor(_covariance(spec, log_params, inputs, noise))
     if L is None:
         raise ValueError("GP covariance is not positive definite at the given hyper-parameters")
     weights, _ = lapack.dpotrs(L, y, lower=1)
     lml = -0.5 * float(y @ weights) - float(np.sum(np.log(np.diag(L)))) - 0.5 * len(y) * np.log(2.0 * np.pi)
-    return FittedGP(spec, np.asarray(log_params), standardiser, x, noise, y_mean, y_scale, lml, L, weights)
+    return FittedGP(spec, np.asarray(log_params), standardiser, inputs, noise, y_mean, y_scale, lml, L, weights)

@@ -23,7 +23,7 @@ from nausicaa.arena.geometry import HALL, NET_VOLUME
 from nausicaa.updraft.annular import FitSettings, RingModel
 from nausicaa.updraft.field import Lattice, UpdraftField, full_parameters, parameter_table
 from nausicaa.updraft.fit import MODELS, LayoutData, LayoutFit, harmonic_order
-from nausicaa.updraft.gp import FittedGP, gp_with_params, polar_features
+from nausicaa.updraft.gp import FittedGP, GPInputs, gp_with_params, residual_inputs
 from nausicaa.updraft.height import HeightInterpolant
 
 SCHEMA_VERSION = 1
@@ -57,13 +57,16 @@ class ParametricSurrogate(BaseModel):
 
 
 class GPSurrogate(BaseModel):
+    inputs: str = "polar"  # "polar" (eq. 4.15) or "polar_fan" (and the nearest fan's centre)
     kernel: str
     alpha_scale: float
     standardise_target: bool
     log_params: list[float]
     hyperparameters: dict[str, float | list[float]]
     log_marginal_likelihood: float
-    features: list[list[float]]  # raw polar features of the training points (r, cos, sin, z_fan)
+    features: list[list[float]]  # raw inputs of the training points (r, cos, sin, z_fan[, x_fan, y_fan])
+    owner: list[int]  # the survey point of each row of features (GPInputs)
+    weight: list[float]
     residual: list[float]
     sigma: list[float]
 
@@ -135,17 +138,17 @@ def sigma_lattice(data: LayoutData, step) -> Lattice:
     return Lattice(origin, step, np.ascontiguousarray(np.moveaxis(values, 0, -1), dtype=np.float32))
 
 
-def gp_lattices(data: LayoutData, gp: FittedGP, settings: TableSettings, seed: int) -> tuple[Lattice, Lattice, TabulationError]:
+def gp_lattices(fit: LayoutFit, settings: TableSettings, seed: int) -> tuple[Lattice, Lattice, TabulationError]:
+    data = fit.data
     lo, hi = lattice_extent(data)
-    mean = _tabulate(lambda f: gp.predict(f), data, lo, hi, settings.gp_mean_step_m)
-    std = _tabulate(lambda f: gp.predict(f, return_std=True)[1], data, lo, hi, settings.gp_std_step_m)
+    mean = _tabulate(lambda p: fit.gp_residual(p[:, :2], p[:, 2]), lo, hi, settings.gp_mean_step_m)
+    std = _tabulate(lambda p: fit.gp_residual(p[:, :2], p[:, 2], return_std=True)[1], lo, hi, settings.gp_std_step_m)
     rng = np.random.default_rng(seed)
     points = rng.uniform(lo, hi, size=(settings.error_points, 3))
-    features = polar_features(points[:, :2], points[:, 2], data.centres)
-    exact_mean, exact_std = gp.predict(features, return_std=True)
+    exact_mean, exact_std = fit.gp_residual(points[:, :2], points[:, 2], return_std=True)
     mean_error = np.abs(mean(points[:, 0], points[:, 1], points[:, 2]) - exact_mean)
     std_error = np.abs(std(points[:, 0], points[:, 1], points[:, 2]) - exact_std)
-    survey = np.abs(mean(data.xy[:, 0], data.xy[:, 1], data.z_fan) - gp.predict(polar_features(data.xy, data.z_fan, data.centres)))
+    survey = np.abs(mean(data.xy[:, 0], data.xy[:, 1], data.z_fan) - fit.gp_residual(data.xy, data.z_fan))
     error = TabulationError(
         mean_rms_mps=float(np.sqrt(np.mean(mean_error**2))),
         mean_p99_mps=float(np.quantile(mean_error, 0.99)),
@@ -158,10 +161,11 @@ def gp_lattices(data: LayoutData, gp: FittedGP, settings: TableSettings, seed: i
     return mean, std, error
 
 
-def _tabulate(function, data: LayoutData, lo, hi, step) -> Lattice:
+def _tabulate(function, lo, hi, step) -> Lattice:
+    """`function` of (N, 3) points (x, y, z_fan) on the nodes of a lattice."""
     origin, step, (xs, ys, zs) = Lattice.spanning(lo, hi, step)
     grid = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1).reshape(-1, 3)
-    values = function(polar_features(grid[:, :2], grid[:, 2], data.centres))
+    values = function(grid)
     return Lattice(origin, step, np.ascontiguousarray(values.reshape(len(xs), len(ys), len(zs)), dtype=np.float32))
 
 
@@ -177,7 +181,7 @@ class LayoutTables:
 
 def tabulate(fit: LayoutFit, settings: TableSettings, seed: int = 0) -> tuple[LayoutTables, TabulationError]:
     """The lattices of one layout's field and the GP tabulation error."""
-    gp_mean, gp_std, error = gp_lattices(fit.data, fit.gp, settings, seed)
+    gp_mean, gp_std, error = gp_lattices(fit, settings, seed)
     return LayoutTables(sigma=sigma_lattice(fit.data, settings.sigma_step_m), gp_mean=gp_mean, gp_std=gp_std), error
 
 
@@ -192,16 +196,19 @@ def describe_layout(fit: LayoutFit, tabulation: TabulationError, standardise_tar
             settings=settings,
             planes=[PlaneParameters(plane=p, z_fan_m=z, theta=theta.tolist()) for (p, z), theta in zip(data.planes, thetas)],
         )
-    features = polar_features(data.xy, data.z_fan, data.centres)
     residual = data.w - fit.in_sample["harmonic"]
+    inputs = residual_inputs(data.xy, data.z_fan, data.centres, fit.gp_inputs)
     gp = GPSurrogate(
+        inputs=fit.gp_inputs,
         kernel=fit.gp_kernel,
         alpha_scale=fit.gp_alpha_scale,
         standardise_target=standardise_target,
         log_params=fit.gp.log_params.tolist(),
         hyperparameters=fit.gp.hyperparameters(),
         log_marginal_likelihood=fit.gp.log_likelihood,
-        features=features.tolist(),
+        features=inputs.x.tolist(),
+        owner=inputs.owner.tolist(),
+        weight=inputs.weight.tolist(),
         residual=residual.tolist(),
         sigma=data.sigma.tolist(),
     )
@@ -288,8 +295,10 @@ def load_field(folder: Path | str, layout: str, model: str = "gp") -> UpdraftFie
 
 def rebuild_gp(surrogate: GPSurrogate) -> FittedGP:
     """The fitted GP from its recorded training set and hyper-parameters (no optimisation)."""
+    features = np.asarray(surrogate.features, dtype=float)
+    inputs = GPInputs(features, np.asarray(surrogate.owner, dtype=int), np.asarray(surrogate.weight, dtype=float), len(surrogate.residual))
     return gp_with_params(
-        np.asarray(surrogate.features),
+        inputs,
         np.asarray(surrogate.residual),
         np.asarray(surrogate.sigma),
         surrogate.kernel,

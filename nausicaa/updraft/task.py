@@ -19,7 +19,7 @@ from nausicaa.updraft.reference import TABLE_4_1
 from nausicaa.updraft.surrogates import SurrogateSet, TableSettings, describe_layout, lattice_arrays, tabulate, write_npz
 
 METRIC_COLUMNS = ("layout", "model", "plane", "z_fan_m", "sae", "wrmse", "sae_lpo", "wrmse_lpo")
-SEARCH_COLUMNS = ("layout", "model", "loss", "f_scale", "gamma", "kernel", "alpha_scale", "sae", "wrmse", "score", "selected")
+SEARCH_COLUMNS = ("layout", "model", "loss", "f_scale", "gamma", "inputs", "kernel", "alpha_scale", "sae", "wrmse", "train_wrmse", "tied", "score", "selected")
 
 
 class UpdraftParams(StageParams):
@@ -82,7 +82,8 @@ class UpdraftFit(Task):
                     f"<td>{total.sae_lpo:.4g}</td><td>{total.wrmse_lpo:.4g}</td></tr>"
                 )
             parts.append(
-                f"<h4>{html.escape(name)} (sigma_i: {html.escape(layout.sigma_source)}; GP {html.escape(layout.gp.kernel)}, "
+                f"<h4>{html.escape(name)} (sigma_i: {html.escape(layout.sigma_source)}; GP {html.escape(layout.gp.inputs)} "
+                f"{html.escape(layout.gp.kernel)}, "
                 f"alpha_scale {layout.gp.alpha_scale:g}; GP table rms error {layout.tabulation.mean_rms_mps:.2g} m/s)</h4>"
                 "<table><tr><th>model</th><th>SAE</th><th>SAE thesis</th><th>WRMSE</th><th>WRMSE thesis</th>"
                 "<th>SAE, plane left out</th><th>WRMSE, plane left out</th></tr>" + "".join(rows) + "</table>"
@@ -130,7 +131,7 @@ def _summary(fit: LayoutFit, table_rms: float) -> str:
     figures = ", ".join(f"{m} SAE {totals[m]['total']['sae']:.4g} WRMSE {totals[m]['total']['wrmse']:.4g}" for m in MODELS)
     settings = fit.parametric["harmonic"][0]
     return (
-        f"{fit.data.name}: {figures}; harmonic {settings.loss} f_scale {list(settings.f_scale)}; GP {fit.gp_kernel} "
+        f"{fit.data.name}: {figures}; harmonic {settings.loss} f_scale {list(settings.f_scale)}; GP {fit.gp_inputs} {fit.gp_kernel} "
         f"alpha_scale {fit.gp_alpha_scale:g}; sigma_i from {fit.data.sigma_source}; GP table rms error {table_rms:.2g} m/s"
     )
 

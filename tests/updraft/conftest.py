@@ -1,16 +1,21 @@
-"""Shared fixtures of the updraft tests: the thesis' real grids, synthetic surveys, one shared fit."""
+"""Shared fixtures of the updraft tests: the thesis' real grids and one run of the whole stage on them."""
 
 from __future__ import annotations
 
+import csv
 import os
 from pathlib import Path
 
 import pytest
 
-from updraft_helpers import THESIS_SETTINGS
+import yaml
+from updraft_helpers import project
 
-from nausicaa.updraft.fit import fit_layouts, pool_map
+from nausicaa.core.artefact import load_artefact
+from nausicaa.core.pipeline import Pipeline
+from nausicaa.core.runner import Runner
 from nausicaa.updraft.measurements import Measurements, read_thesis_updraft
+from nausicaa.updraft.surrogates import SurrogateSet
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
@@ -31,9 +36,14 @@ def thesis_measurements(thesis_updraft_dir) -> Measurements:
 
 
 @pytest.fixture(scope="session")
-def thesis_fits(thesis_measurements):
-    """Both thesis layouts fitted once, each with the thesis' own choices (see updraft_helpers)."""
-    fits = {}
-    for layout, config in THESIS_SETTINGS.items():
-        fits.update(fit_layouts(thesis_measurements.for_layout(layout), config, pool_map(2)))
-    return fits
+def thesis_stage(tmp_path_factory, thesis_updraft_dir):
+    """The whole stage, search included, with params/updraft.yaml on the thesis grids (~2 min on 2 idle cores).
+
+    Returns (metrics of the manifest, surrogates.json, search.csv rows).
+    """
+    root = project(tmp_path_factory.mktemp("updraft-thesis"), thesis_updraft_dir,
+                   yaml.safe_load((REPO_ROOT / "params" / "updraft.yaml").read_text()))
+    manifest = Runner(Pipeline(root)).run("updraft", log=lambda line: None)
+    artefact = load_artefact(root / "artefacts" / "updraft")
+    search = list(csv.DictReader(artefact.file("search.csv").open()))
+    return manifest.metrics, artefact.json("surrogates.json", SurrogateSet), search

@@ -7,7 +7,6 @@ import pytest
 
 from nausicaa.dynamics.wind import WindField
 from nausicaa.updraft.fit import MODELS, FitConfig, GPSearch, ParametricSearch, fit_layouts
-from nausicaa.updraft.gp import polar_features
 from nausicaa.updraft.surrogates import (
     SurrogateSet,
     TableSettings,
@@ -50,7 +49,7 @@ def test_gp_field_between_nodes_stays_within_the_reported_tabulation_error(fitte
     harmonic = build_field(layout, "harmonic", tables)
     rng = np.random.default_rng(5)
     points = rng.uniform([2.6, 0.8, 0.53], [5.8, 4.0, 1.9], size=(400, 3))
-    exact = fit.gp.predict(polar_features(points[:, :2], points[:, 2] - 0.33, fit.data.centres))
+    exact = fit.gp_residual(points[:, :2], points[:, 2] - 0.33)
     tabulated = field.w(*points.T) - harmonic.w(*points.T)
     assert np.sqrt(np.mean((tabulated - exact) ** 2)) <= 3 * layout.tabulation.mean_rms_mps + 1e-6
 

@@ -8,7 +8,11 @@ from scipy.optimize import approx_fprime
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel, Matern, RationalQuadratic, WhiteKernel
 
-from nausicaa.updraft.gp import KERNELS, Kernel, fit_gp, gp_with_params, log_marginal_likelihood, noise_variances, polar_features
+from nausicaa.updraft.fit import CVScore, select_gp
+from nausicaa.updraft.gp import (
+    KERNELS, Kernel, fan_blend, fit_gp, gp_with_params, input_sets, log_marginal_likelihood, noise_variances, polar_features,
+    residual_inputs,
+)
 
 
 @pytest.fixture(scope="module")
@@ -80,6 +84,93 @@ def test_polar_features_are_about_the_nearest_fan():
     centres = np.array([[3.0, 3.6], [5.4, 3.6]])
     features = polar_features(np.array([[3.0, 4.0], [5.0, 3.6], [3.0, 3.6]]), np.array([0.2, 0.35, 0.5]), centres)
     np.testing.assert_allclose(features, [[0.4, 0.0, 1.0, 0.2], [0.4, -1.0, 0.0, 0.35], [0.0, 1.0, 0.0, 0.5]], atol=1e-12)
+
+
+def test_fan_resolved_inputs_tell_two_fans_apart_where_polar_inputs_alias_them():
+    centres = np.array([[3.0, 3.6], [5.4, 3.6]])
+    xy = np.array([[3.0, 4.0], [5.4, 4.0]])  # the same (r, theta) about each fan
+    polar = residual_inputs(xy, np.full(2, 0.35), centres, "polar")
+    resolved = residual_inputs(xy, np.full(2, 0.35), centres, "polar_fan")
+    np.testing.assert_allclose(polar.x[0], polar.x[1])
+    np.testing.assert_allclose(resolved.x[:, 4:], centres)
+    assert input_sets(("polar", "polar_fan"), n_fans=1) == ("polar",)
+
+
+def test_fan_blend_is_a_partition_of_unity_that_is_hard_away_from_the_boundaries():
+    centres = np.array([[3.0, 3.6], [5.4, 3.6]])
+    weights = fan_blend(np.array([[4.2, 3.0], [4.25, 3.0], [3.5, 3.0]]), centres)
+    np.testing.assert_allclose(weights.sum(axis=1), 1.0)
+    np.testing.assert_allclose(weights[0], [0.5, 0.5])
+    assert 0.0 < weights[1, 1] - 0.5 < 0.5 and weights[2, 0] == 1.0
+
+
+@pytest.fixture(scope="module")
+def blended():
+    """Forty points about two fans, some near the boundary between them, and a residual that differs by fan."""
+    rng = np.random.default_rng(3)
+    centres = np.array([[3.0, 3.6], [5.4, 3.6]])
+    xy = np.column_stack([rng.uniform(2.5, 5.9, 40), rng.uniform(3.0, 4.2, 40)])
+    xy[:8, 0] = 4.2 + rng.uniform(-0.15, 0.15, 8)
+    z = rng.choice([0.35, 0.75, 1.1], 40)
+    inputs = residual_inputs(xy, z, centres, "polar_fan")
+    y = np.where(xy[:, 0] < 4.2, 0.3, -0.2) * np.cos(xy[:, 1]) + 0.02 * rng.normal(size=40)
+    return centres, xy, z, inputs, y, np.full(40, 0.05)
+
+
+def test_blended_inputs_give_the_likelihood_gradient_of_finite_differences(blended):
+    *_, inputs, y, sigma = blended
+    assert not inputs.is_direct
+    kernel = Kernel("matern52", dim=6)
+    log_params = np.random.default_rng(2).normal(scale=0.3, size=kernel.n_params)
+    noise = noise_variances(sigma, 1.0)
+    _, gradient = log_marginal_likelihood(kernel, log_params, inputs, y, noise)
+    numeric = approx_fprime(log_params, lambda t: log_marginal_likelihood(kernel, t, inputs, y, noise)[0], 1e-6)
+    np.testing.assert_allclose(gradient, numeric, rtol=1e-4, atol=1e-4)
+
+
+def test_blended_residual_is_continuous_across_the_boundary_between_fans(blended):
+    centres, xy, z, inputs, y, sigma = blended
+    fitted = fit_gp(inputs, y, sigma, "matern32", 1.0, n_starts=1, max_iter=50)
+    ys = np.linspace(3.0, 4.2, 7)
+    left, right = (np.column_stack([np.full(7, 4.2 + side), ys]) for side in (-1e-7, 1e-7))
+    at = lambda points: fitted.predict(residual_inputs(points, np.full(7, 0.75), centres, "polar_fan"), return_std=True)
+    (mean_l, std_l), (mean_r, std_r) = at(left), at(right)
+    np.testing.assert_allclose(mean_l, mean_r, atol=1e-5)
+    np.testing.assert_allclose(std_l, std_r, atol=1e-5)
+    assert np.all(std_l > 0.0)
+
+
+def test_blended_prediction_equals_the_gp_posterior_written_out(blended):
+    """Mean and variance from the covariance S K0 S^T written out densely."""
+    centres, xy, z, inputs, y, sigma = blended
+    fitted = fit_gp(inputs, y, sigma, "rbf", 1.0, n_starts=1, max_iter=30)
+    query = residual_inputs(xy[:10] + 0.03, z[:10], centres, "polar_fan")
+
+    def dense(a, b):
+        k0 = fitted.kernel.cross(fitted.standardiser(a.x), fitted.standardiser(b.x), fitted.log_params)
+        return a.spread() @ k0 @ b.spread().T.toarray()
+
+    white = float(fitted.kernel.unpack(fitted.log_params)["white_noise"])
+    target = (y - fitted.y_mean) / fitted.y_scale
+    K = dense(inputs, inputs) + np.diag(fitted.noise + white)
+    k_star = dense(query, inputs)
+    mean = fitted.y_mean + fitted.y_scale * k_star @ np.linalg.solve(K, target)
+    variance = np.diag(dense(query, query)) + white - np.einsum("ij,ji->i", k_star, np.linalg.solve(K, k_star.T))
+    got_mean, got_std = fitted.predict(query, return_std=True)
+    np.testing.assert_allclose(got_mean, mean, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(got_std, fitted.y_scale * np.sqrt(variance), rtol=1e-6)
+
+
+def cv(wrmse: float, train_wrmse: float, blocks) -> CVScore:
+    return CVScore(sae=0.0, wrmse=wrmse, train_wrmse=train_wrmse, block_sse=np.asarray(blocks, dtype=float))
+
+
+def test_gp_selection_breaks_a_held_out_tie_by_the_training_fit_and_never_takes_a_worse_candidate():
+    best = cv(0.100, 0.090, [0.010, 0.020, 0.012, 0.015])
+    noisy_tie = cv(0.101, 0.010, [0.013, 0.018, 0.014, 0.015])  # worse on two blocks, better on one
+    clearly_worse = cv(0.120, 0.001, [0.014, 0.026, 0.016, 0.020])  # worse on every block
+    choice, tied = select_gp({"best": best, "tie": noisy_tie, "worse": clearly_worse})
+    assert tied == {"best", "tie"} and choice == "tie"
 
 
 def test_conditioning_on_given_hyperparameters_reproduces_the_fitted_gp(sample):

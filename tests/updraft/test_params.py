@@ -33,6 +33,7 @@ def test_thesis_choices_are_inside_the_search_space(layout):
     ]
     assert matches, f"{layout}: thesis choice {choice} not among the {len(candidates)} harmonic candidates"
     assert choice["kernel"] in params.gp.kernels
+    assert "polar" in params.gp.inputs  # eq. 4.15's inputs
     assert choice["alpha_scale"] in params.gp.alpha_scales
     assert set(params.search.losses) >= {"soft_l1", "huber", "cauchy"}
 

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import textwrap
 from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from nausicaa.core.artefact import load_artefact
 from nausicaa.core.pipeline import Pipeline
@@ -16,9 +14,8 @@ from nausicaa.updraft.fit import MODELS
 from nausicaa.updraft.measurements import write_measurements
 from nausicaa.updraft.surrogates import SurrogateSet, load_field
 from nausicaa.updraft.task import UpdraftFit
-from updraft_helpers import synthetic_survey
+from updraft_helpers import project, synthetic_survey
 
-ROOT = Path(__file__).resolve().parents[2]
 
 TINY = {
     "search": {"losses": ["soft_l1"], "f_scales": [1.5], "gammas": [[0.05, 0.2, 0.7, 1.5, 1]], "search_starts": 1, "n_starts": 1},
@@ -26,27 +23,6 @@ TINY = {
     "tables": {"gp_mean_step_m": [0.2, 0.2, 0.1], "gp_std_step_m": [0.4, 0.4, 0.3], "error_points": 100},
     "workers": 1,
 }
-
-
-def project(tmp_path: Path, source: Path, updraft_params: dict) -> Path:
-    root = tmp_path / "project"
-    (root / "params").mkdir(parents=True)
-    outputs = ", ".join(output.name for output in UpdraftFit.outputs)
-    (root / "pipeline.yaml").write_text(textwrap.dedent(f"""
-        stages:
-          measurements:
-            task: nausicaa.lab.task:Measurements
-            params: params/measurements.yaml
-            outputs: [grid.csv, timeseries.csv, layouts.json]
-          updraft:
-            task: nausicaa.updraft.task:UpdraftFit
-            params: params/updraft.yaml
-            inputs: {{measurements: measurements}}
-            outputs: [{outputs}]
-        """))
-    (root / "params" / "measurements.yaml").write_text(yaml.safe_dump({"source": str(source)}))
-    (root / "params" / "updraft.yaml").write_text(yaml.safe_dump(updraft_params))
-    return root
 
 
 @pytest.fixture(scope="module")
@@ -98,41 +74,3 @@ def test_rerun_with_unchanged_inputs_is_skipped(built):
     assert any("updraft: skipped, up to date" in line for line in lines)
 
 
-@pytest.fixture(scope="module")
-def thesis_stage(tmp_path_factory, thesis_updraft_dir):
-    """The whole stage, search included, with params/updraft.yaml on the thesis grids (~2 min on 2 idle cores)."""
-    tmp_path = tmp_path_factory.mktemp("updraft-thesis")
-    root = project(tmp_path, thesis_updraft_dir, yaml.safe_load((ROOT / "params" / "updraft.yaml").read_text()))
-    return Runner(Pipeline(root)).run("updraft", log=print).metrics
-
-
-@pytest.mark.slow
-@pytest.mark.thesis_data
-@pytest.mark.parametrize("layout", ["single", "four"])
-def test_whole_stage_orders_the_models_on_the_thesis_grids(thesis_stage, layout):
-    for metric in ("sae", "wrmse"):
-        values = [thesis_stage[layout][model][metric] for model in MODELS]
-        assert values == sorted(values, reverse=True), f"{layout} {metric}: {dict(zip(MODELS, values))}"
-
-
-@pytest.mark.slow
-@pytest.mark.thesis_data
-@pytest.mark.parametrize(
-    "layout",
-    [
-        pytest.param("single", marks=pytest.mark.xfail(strict=True, reason=(
-            "the search's grouped CV picks Matern 5/2, alpha 1.2 in a near-tie with the thesis' Matern 3/2 "
-            "(validation WRMSE within 1%); its in-sample GP is SAE 6.81 (1.11x) and WRMSE 0.0068 (1.12x)"))),
-        pytest.param("four", marks=pytest.mark.xfail(strict=True, reason="plume WRMSE and the GP (see test_table_4_1)")),
-    ],
-)
-def test_whole_stage_is_within_ten_percent_of_table_4_1(thesis_stage, layout):
-    from nausicaa.updraft.reference import TABLE_4_1
-
-    over = {
-        f"{model} {metric}": round(thesis_stage[layout][model][metric] / TABLE_4_1[layout][model][metric], 3)
-        for model in MODELS
-        for metric in ("sae", "wrmse")
-        if thesis_stage[layout][model][metric] > 1.10 * TABLE_4_1[layout][model][metric]
-    }
-    assert not over, f"{layout}: ours / thesis above 1.10: {over}"

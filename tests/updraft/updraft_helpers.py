@@ -1,29 +1,36 @@
-"""Synthetic surveys and fit settings shared by the updraft tests."""
+"""Synthetic surveys and a two-stage project shared by the updraft tests."""
 
 from __future__ import annotations
 
+import textwrap
+from pathlib import Path
+
 import numpy as np
+import yaml
 
-from nausicaa.updraft.fit import FitConfig, GPSearch, ParametricSearch
 from nausicaa.updraft.measurements import FanLayout, Grid, Measurements, TimeSeries
-from nausicaa.updraft.reference import THESIS_CHOICES
+from nausicaa.updraft.task import UpdraftFit
 
-# The thesis' own choices (section 4.3, reference.THESIS_CHOICES), per layout, with few starts:
-# Table 4.1 was produced with these, so the acceptance test fits with them (the stage searches).
-THESIS_SETTINGS = {
-    layout: FitConfig(
-        search=ParametricSearch(
-            losses=(choice["loss"],),
-            f_scales=tuple(sorted(set(choice["f_scale"]))),
-            fan_groups={"four": ((0, 2), (1, 3))},
-            gammas=(choice["gamma"],),
-            search_starts=2,
-            n_starts=6,
-        ),
-        gp=GPSearch(kernels=(choice["kernel"],), alpha_scales=(choice["alpha_scale"],), cv_folds=1, n_starts=2, max_iter=100, lpo_max_iter=5),
-    )
-    for layout, choice in THESIS_CHOICES.items()
-}
+def project(tmp_path: Path, source: Path, updraft_params: dict) -> Path:
+    """A two-stage project (measurements from `source`, then updraft) with the given updraft params."""
+    root = tmp_path / "project"
+    (root / "params").mkdir(parents=True)
+    outputs = ", ".join(output.name for output in UpdraftFit.outputs)
+    (root / "pipeline.yaml").write_text(textwrap.dedent(f"""
+        stages:
+          measurements:
+            task: nausicaa.lab.task:Measurements
+            params: params/measurements.yaml
+            outputs: [grid.csv, timeseries.csv, layouts.json]
+          updraft:
+            task: nausicaa.updraft.task:UpdraftFit
+            params: params/updraft.yaml
+            inputs: {{measurements: measurements}}
+            outputs: [{outputs}]
+        """))
+    (root / "params" / "measurements.yaml").write_text(yaml.safe_dump({"source": str(source)}))
+    (root / "params" / "updraft.yaml").write_text(yaml.safe_dump(updraft_params))
+    return root
 
 
 def ring_plane(xy: np.ndarray, centre=(4.2, 2.4), a0=4.0, r_ring=0.35, delta=0.25, a1=0.8, b1=-0.5, w0=0.05) -> np.ndarray:
