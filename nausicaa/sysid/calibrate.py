@@ -13,7 +13,7 @@ its training pulses and keep it only if that surface's held-out replay is not de
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,10 +96,17 @@ class Calibration:
 
 class Calibrator:
     def __init__(self, base: PlantParams, settings: CalibrationSettings,
-                 parameters: Sequence[CalibrationParameter] | None = None):
+                 parameters: Sequence[CalibrationParameter] | None = None,
+                 on_fit: Callable[[Candidate], None] | None = None):
         self.base = base
         self.settings = settings
         self.parameters = list(parameters or thesis_parameters())
+        self.on_fit = on_fit or (lambda candidate: None)  # told after each candidate fit (progress)
+
+    @property
+    def planned_fits(self) -> int:
+        """Candidate fits of a whole calibration: the staged longitudinal, the joint lateral, one per surface."""
+        return len(self.settings.longitudinal_stages) + len(self.settings.lateral_candidates) + len(SURFACE_PARAMETER)
 
     # -- helpers --------------------------------------------------------------------------------
 
@@ -117,6 +124,7 @@ class Calibrator:
         plant = apply(objective.base, objective.parameters, theta)
         candidate = Candidate(stage, names, theta, self.scores(plant, train)["score"], self.scores(plant, heldout))
         candidate.note = "" if converged else "least squares stopped at its evaluation cap"
+        self.on_fit(candidate)
         return candidate
 
     def preserves(self, value: float, reference: float) -> bool:

@@ -57,10 +57,15 @@ class SystemIdentification(Task):
         records = read_mcap(inputs["throws"].file("throws.mcap"))
         if not records:
             raise InputError(f"{inputs['throws'].path}: the throws artefact holds no usable launch record")
+        calibrator = Calibrator(base, params.calibration, params.parameters)
+        ticks = iter(ctx.progress(range(calibrator.planned_fits), calibrator.planned_fits, "sysid candidate fits"))
+        calibrator.on_fit = lambda candidate: next(ticks, None)
         try:
-            calibration = Calibrator(base, params.calibration, params.parameters).calibrate(records)
+            calibration = calibrator.calibrate(records)
         except ValueError as exc:
             raise InputError(f"{inputs['throws'].path}: {exc}") from None
+        for _ in ticks:  # surfaces without pulse launches are not fitted: finish the bar
+            pass
         before, after = heldout_report(calibration, params.calibration.weights)
         ctx.write_json("plant.json", calibration.plant)
         ctx.write_json("calibration.json", summary(calibration, before, after))
