@@ -65,8 +65,8 @@ class GPSurrogate(BaseModel):
     hyperparameters: dict[str, float | list[float]]
     log_marginal_likelihood: float
     features: list[list[float]]  # raw inputs of the training points (r, cos, sin, z_fan[, x_fan, y_fan])
-    owner: list[int]  # the survey point of each row of features (GPInputs)
-    weight: list[float]
+    owner: list[int] | None = None  # the survey point of each row of features (GPInputs); None: one row per point
+    weight: list[float] | None = None
     residual: list[float]
     sigma: list[float]
 
@@ -296,7 +296,9 @@ def load_field(folder: Path | str, layout: str, model: str = "gp") -> UpdraftFie
 def rebuild_gp(surrogate: GPSurrogate) -> FittedGP:
     """The fitted GP from its recorded training set and hyper-parameters (no optimisation)."""
     features = np.asarray(surrogate.features, dtype=float)
-    inputs = GPInputs(features, np.asarray(surrogate.owner, dtype=int), np.asarray(surrogate.weight, dtype=float), len(surrogate.residual))
+    inputs = GPInputs.direct(features)
+    if surrogate.owner is not None:
+        inputs = GPInputs(features, np.asarray(surrogate.owner, dtype=int), np.asarray(surrogate.weight, dtype=float), len(surrogate.residual))
     return gp_with_params(
         inputs,
         np.asarray(surrogate.residual),

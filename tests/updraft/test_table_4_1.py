@@ -16,6 +16,8 @@ import pytest
 from nausicaa.updraft import metrics
 from nausicaa.updraft.annular import FitSettings, RingModel, fit_plane
 from nausicaa.updraft.fit import MODELS
+from nausicaa.updraft.gp import GPInputs
+from nausicaa.updraft.surrogates import rebuild_gp
 from nausicaa.updraft.reference import TABLE_4_1
 
 pytestmark = pytest.mark.thesis_data
@@ -84,3 +86,12 @@ def test_no_plume_of_eq_4_7_reaches_the_thesis_four_fan_wrmse(thesis_measurement
                         FitSettings(loss="linear", f_scale=(1.0,)), n_starts=8)
         error[rows] = model.evaluate(fit.theta, grid.xy[rows]) - grid.w_mean_mps[rows]
     assert metrics.wrmse(error, grid.sigma_mps) > 1.10 * TABLE_4_1["four"]["plume"]["wrmse"]
+
+
+@pytest.mark.parametrize("layout", ["single", "four"])
+def test_the_gp_rebuilt_from_the_artefact_reproduces_the_reported_in_sample_sae(thesis_stage, layout):
+    recorded = thesis_stage[1].layouts[layout].gp
+    gp = rebuild_gp(recorded)
+    inputs = GPInputs(np.asarray(recorded.features), np.asarray(recorded.owner), np.asarray(recorded.weight), len(recorded.residual))
+    error = gp.predict(inputs) - np.asarray(recorded.residual)  # = (harmonic + GP) - measured
+    assert metrics.sae(error) == pytest.approx(thesis_stage[0][layout]["gp"]["sae"], rel=1e-6)
