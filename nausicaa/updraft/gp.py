@@ -5,8 +5,9 @@ nearest fan, phi = [r, cos theta, sin theta, z_fan] (eq. 4.15), with an ARD kern
 plus white noise (eq. 4.18) and a per-sample noise alpha_i = max(alpha_scale
 sigma_i^2, 1e-8) (eq. 4.16). Kernel hyper-parameters maximise the log marginal
 likelihood (eq. 4.19) from several starts. For multi-fan layouts a second input set,
-"polar_fan", adds the nearest fan's centre (see residual_inputs); the stage chooses
-between the two by the same grouped cross-validation that chooses the kernel.
+"polar_fan", adds the fan's centre and blends neighbouring fans smoothly across the
+boundaries between them (see residual_inputs and GPInputs); the stage chooses between
+the two by the same grouped cross-validation that chooses the kernel.
 
 Units of the noise. As scikit-learn's GaussianProcessRegressor does with
 ``normalize_y=True``, the target is standardised before the fit and alpha_i is
