@@ -15,10 +15,10 @@ stages:
     inputs: {measurements: measurements}
     outputs: [surrogates.json, metrics.csv, search.csv, fields.npz, maps.png, errors.png, fluctuation.png]
   sizing:
-    description: AeroSandbox sizing, multistart, uncertainty scenarios, sensitivities
+    description: AeroSandbox sizing, multistart, uncertainty scenarios, sensitivities, objective profile
     task: nausicaa.design.task:Sizing
     params: params/sizing.yaml
-    outputs: [design.json, comparison.csv, multistart.csv, candidates.csv, scenarios.csv, sensitivities.csv, robustness_map.png, three_view.png]
+    outputs: [design.json, comparison.csv, multistart.csv, candidates.csv, scenarios.csv, sensitivities.csv, robustness_map.png, three_view.png, profile.csv, objective_profile.png]
   airframe:
     description: as-built mass, CG, inertia and the 24-strip table
     task: nausicaa.airframe.task:Airframe

@@ -120,6 +120,16 @@ sensitivity:                 # Algorithm E.3
   relative_noise: 1.0e-9
   output_floor: 1.0e-6
 
+# Not in the thesis: J along one geometry variable with the others re-optimised (IPOPT, variable pinned),
+# through the thesis' value of it. Chord is the one geometry variable no bound or active constraint holds
+# at the optimum (b_y and l_t sit on bounds; SM and V_V fix b_H and h_V), so the profile shows how sharply
+# the objective fixes it.
+profile:
+  variable: chord_m
+  relative_half_width: 0.10
+  points: 5
+  near_optimal: 1.0e-3
+
 profiles:
   smoke:                     # one start, four scenarios, a two-step ladder: the whole stage in under a minute
     solver: {n_starts: 1, n_keep: 1}
@@ -127,3 +137,4 @@ profiles:
       n_scenarios: 4
       families: {mild: 1, harsh: 1, gust: 1, compound: 1}
     sensitivity: {relative_steps: [0.02, 0.01]}
+    profile: {points: 1}

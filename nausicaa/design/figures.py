@@ -1,4 +1,4 @@
-"""Figures: the uncertainty-scenario map (in the style of Fig. 5.1) and a three-view of the design."""
+"""Figures: the uncertainty-scenario map (in the style of Fig. 5.1), a three-view of the design, the objective profile."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from matplotlib.patches import Rectangle  # noqa: E402
 from nausicaa.design.geometry import Geometry  # noqa: E402
 from nausicaa.design.scenarios import FAMILIES, RobustAudit, alpha_margin_deg  # noqa: E402
 from nausicaa.design.params import SizingParams  # noqa: E402
+from nausicaa.design.profile import ObjectiveProfile  # noqa: E402
 
 MAP_ROWS = (
     ("sink_mps", "sink rate change (%)", "relative"),
@@ -149,3 +150,28 @@ def three_view(geometry: Geometry, x_cg: float, x_np: float, z_cg: float):
         axis.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def profile_figure(profile: ObjectiveProfile, tolerance: float, reference_label: str = "thesis"):
+    """J / J* - 1 along the profiled variable, the near-optimal band shaded, optimum and reference marked."""
+    figure, axis = plt.subplots(figsize=(6.0, 3.6), constrained_layout=True)
+    values = numpy.array([p.value for p in profile.points] + [profile.optimum_value])
+    rises = numpy.array([profile.rise(p) for p in profile.points] + [0.0])
+    order = numpy.argsort(values)
+    axis.plot(values[order], 100 * rises[order], "o-", color="tab:blue", label="J, other variables re-optimised")
+    low, high = profile.near_optimal_interval(tolerance)
+    axis.axvspan(low, high, color="tab:green", alpha=0.15, label=f"within {tolerance:.1%} of the optimum")
+    axis.axvline(profile.optimum_value, color="tab:blue", linestyle=":", label="our optimum")
+    if profile.reference is not None:
+        axis.axvline(profile.reference.value, color="tab:red", linestyle="--", label=reference_label)
+    axis.set_xlabel(profile.variable)
+    axis.set_ylabel("rise of J above its optimum (%)")
+    axis.legend(fontsize=8)
+    return figure
+
+
+def empty_figure(message: str):
+    figure, axis = plt.subplots(figsize=(4.0, 1.5))
+    axis.axis("off")
+    axis.text(0.5, 0.5, message, ha="center", va="center")
+    return figure

@@ -223,8 +223,9 @@ class SizingModel:
         return function, names
 
     def serves(self, params: SizingParams) -> bool:
-        """True when params differ from the model's only in solver, scenario or sensitivity settings."""
-        workflow_only = {"solver": params.solver, "robustness": params.robustness, "sensitivity": params.sensitivity}
+        """True when params differ from the model's only in solver, scenario, sensitivity or profile settings."""
+        workflow_only = {"solver": params.solver, "robustness": params.robustness, "sensitivity": params.sensitivity,
+                         "profile": params.profile}
         return self.params.model_copy(update=workflow_only) == params
 
     @property

@@ -299,6 +299,15 @@ class Sensitivity(_Frozen):
     output_floor: PositiveFloat = Field(1e-6, description="q_min of Algorithm E.3, floor of |q*| in the normalisation")
 
 
+class Profile(_Frozen):
+    """The objective along one geometry variable, the others re-optimised: how sharply the optimum fixes it."""
+
+    variable: Literal["span_projected_m", "chord_m", "tail_arm_m", "htail_span_m", "vtail_height_m"] = "chord_m"
+    relative_half_width: PositiveFloat = Field(0.10, description="profile over value* (1 -/+ this)")
+    points: int = Field(5, ge=0, le=41, description="evenly spaced values (0: no profile); the reference value is added")
+    near_optimal: PositiveFloat = Field(1e-3, description="relative rise of J that still counts as optimal")
+
+
 class SizingParams(StageParams):
     """Everything the sizing stage needs; defaults are the thesis' numbers."""
 
@@ -312,6 +321,7 @@ class SizingParams(StageParams):
     solver: Solver = Solver()
     robustness: Robustness = Robustness()
     sensitivity: Sensitivity = Sensitivity()
+    profile: Profile = Profile()
 
     @model_validator(mode="after")
     def _keep_fits_starts(self) -> "SizingParams":

@@ -51,7 +51,13 @@ def derivative_estimate(scheme: str, base: float, plus: float | None, minus: flo
     return (base - minus) / h
 
 
-def sensitivities(design_z: numpy.ndarray, params: SizingParams, trim: TrimSolver, outputs: tuple[str, ...] = OUTPUTS) -> list[SensitivityEntry]:
+def sensitivities(
+    design_z: numpy.ndarray,
+    params: SizingParams,
+    trim: TrimSolver,
+    outputs: tuple[str, ...] = OUTPUTS,
+    parameters: tuple[str, ...] = GEOMETRY_VARIABLES,
+) -> list[SensitivityEntry]:
     settings = params.sensitivity
     geometry = numpy.asarray(design_z[4:9], float)
     guess = (float(design_z[0]), float(design_z[2]))
@@ -61,6 +67,8 @@ def sensitivities(design_z: numpy.ndarray, params: SizingParams, trim: TrimSolve
     bounds = variable_bounds(params)[4:9]
     entries = []
     for k, name in enumerate(GEOMETRY_VARIABLES):
+        if name not in parameters:
+            continue
         p = geometry[k]
         scheme = scheme_for(p, bounds[k].lower, bounds[k].upper, params.solver.active_set_tolerance)
         steps = [r * abs(p) for r in settings.relative_steps]

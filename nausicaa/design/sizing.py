@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -120,6 +121,12 @@ class SizingProblem:
                 self.opti.subject_to(value / scale >= lower / scale)
             if numpy.isfinite(upper):
                 self.opti.subject_to(value / scale <= upper / scale)
+
+    def pin(self, name: str) -> Callable[[float], None]:
+        """Hold design variable `name` at a value set later: returns the setter (the problem keeps the pin)."""
+        value = self.opti.parameter(value=0.0)
+        self.opti.subject_to(self.variables[DESIGN_VARIABLES.index(name)] == value)
+        return lambda v: self.opti.set_value(value, float(v))
 
     def solve(self, initial: numpy.ndarray, start: int = 0, max_iterations: int | None = None) -> Solution:
         for variable, value in zip(self.variables, initial):

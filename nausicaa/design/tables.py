@@ -88,14 +88,35 @@ def scenario_rows(outcome: SizingOutcome, params: SizingParams) -> list[dict[str
 
 
 def sensitivity_rows(outcome: SizingOutcome) -> list[dict[str, Any]]:
+    """Table 5.2 beside ours; `at_thesis_design`: ours at the profile's thesis point, for the profiled variable."""
+    at_reference = {(e.parameter, e.output): e.value for e in outcome.reference_sensitivities or []}
     rows = []
     for e in outcome.sensitivities:
         thesis = SENSITIVITIES[e.parameter][e.output]
         rows.append({
             "output": e.output, "parameter": e.parameter, "sensitivity": e.value, "thesis": thesis,
             "same_sign": math.isfinite(e.value) and math.copysign(1, e.value) == math.copysign(1, thesis),
+            "at_thesis_design": at_reference.get((e.parameter, e.output), ""),
             "derivative": e.derivative, "step_m": e.step, "scheme": e.scheme, "error": e.error, "status": e.status,
         })
+    return rows
+
+
+def profile_rows(outcome: SizingOutcome) -> list[dict[str, Any]]:
+    """One row per profiled value: the re-optimised design with that variable pinned."""
+    profile = outcome.profile
+    if profile is None:
+        return []
+    rows = []
+    for point in profile.points:
+        s, o = point.solution, point.solution.outputs
+        row = {
+            profile.variable: point.value, "reference": point.reference, "status": s.status, "feasible": s.feasible,
+            "objective": s.objective, "rise": profile.rise(point),
+        }
+        row.update({key: o.get(key, math.nan) for key in ("sink_mps", "mass_kg", "static_margin", "J_sink", "J_mass", "J_wing", "J_htail", "J_roll")})
+        row.update({name: float(v) for name, v in zip(DESIGN_VARIABLES, s.z)})
+        rows.append(row)
     return rows
 
 

@@ -8,8 +8,8 @@ import math
 from typing import Any, ClassVar
 
 from nausicaa.core import Output, Task
-from nausicaa.design.figures import robustness_map, three_view
-from nausicaa.design.model import geometry_of
+from nausicaa.design.figures import empty_figure, profile_figure, robustness_map, three_view
+from nausicaa.design.model import DESIGN_VARIABLES, geometry_of
 from nausicaa.design.params import SizingParams
 from nausicaa.design.schema import MultistartRecord, RobustnessRecord, SelectedDesign
 from nausicaa.design.scenarios import alpha_margin_deg
@@ -17,11 +17,12 @@ from nausicaa.design.tables import (
     candidate_rows,
     comparison_rows,
     multistart_rows,
+    profile_rows,
     scenario_rows,
     sensitivity_rows,
     write_csv,
 )
-from nausicaa.design.thesis import compare
+from nausicaa.design.thesis import GEOMETRY_SYMBOLS, NOTES, SENSITIVITIES, compare, thesis_geometry
 from nausicaa.design.workflow import SizingOutcome, run_sizing
 
 FRAME = "AeroSandbox geometry axes: origin at the wing root leading edge on the boom centreline; x aft, y starboard, z up (m)"
@@ -36,7 +37,7 @@ MODELLING_NOTES = [
 
 
 class Sizing(Task):
-    """Glider sizing with AeroSandbox: multistart IPOPT, 100 uncertainty scenarios, sensitivities."""
+    """Glider sizing with AeroSandbox: multistart IPOPT, 100 uncertainty scenarios, sensitivities, objective profile."""
 
     Params: ClassVar[type[SizingParams]] = SizingParams
     inputs: ClassVar[dict[str, type[Task]]] = {}
@@ -49,13 +50,16 @@ class Sizing(Task):
         Output("sensitivities.csv", description="normalised local sensitivities (5.6), Table 5.2"),
         Output("robustness_map.png", figure=True, description="scenario map of the selected candidate (Fig. 5.1)"),
         Output("three_view.png", figure=True, description="three-view of the selected design"),
+        Output("profile.csv", description="the objective along params.profile.variable, the others re-optimised"),
+        Output("objective_profile.png", figure=True, description="rise of J along the profiled variable, thesis' value marked"),
     )
 
     def run(self, params: SizingParams, inputs: dict, ctx) -> dict[str, Any]:
         progress = lambda items, total, description: ctx.progress(items, total=total, description=description)  # noqa: E731
-        outcome = run_sizing(params, progress=progress, log=ctx.log)
+        outcome = run_sizing(params, progress=progress, log=ctx.log, profile_through=thesis_geometry(params.profile.variable))
         selected = outcome.selected
-        comparison = compare(outcome.report, selected.tail_sink_mps, selected.feasible_fraction, {"feasible": feasibility_note(outcome)})
+        notes = {"feasible": feasibility_note(outcome), **profile_notes(outcome)}
+        comparison = compare(outcome.report, selected.tail_sink_mps, selected.feasible_fraction, notes)
 
         ctx.write_json("design.json", design_record(outcome))
         write_csv(ctx.path("comparison.csv"), comparison_rows(comparison))
@@ -67,6 +71,8 @@ class Sizing(Task):
         report = outcome.report
         geometry = geometry_of(list(report.z), params)
         ctx.save_figure("three_view.png", three_view(geometry, report.mass.x_cg_m, report.trim.x_np_m, report.mass.z_cg_m))
+        write_csv(ctx.path("profile.csv"), profile_rows(outcome))
+        ctx.save_figure("objective_profile.png", profile_figure(outcome.profile, params.profile.near_optimal) if outcome.profile else empty_figure("no profile (profile.points = 0)"))
         for row in comparison:
             if row.passes is False:
                 ctx.log(f"off the thesis: {row.symbol} ours {row.ours:.4g} vs {row.thesis:.4g} ({row.relative_difference:+.1%}): {row.note}")
@@ -74,7 +80,8 @@ class Sizing(Task):
             ctx.log(f"{selected.feasible_fraction:.0%} of {len(selected.results)} scenarios feasible. {feasibility_note(outcome)}")
         for row in sensitivity_rows(outcome):
             if not row["same_sign"]:
-                ctx.log(f"sensitivity of {row['output']} to {row['parameter']}: ours {row['sensitivity']:.3g}, Table 5.2 {row['thesis']:.3g} (sign differs)")
+                at_thesis = f"; at the thesis' design {row['at_thesis_design']:+.3g}" if row["at_thesis_design"] != "" else ""
+                ctx.log(f"sensitivity of {row['output']} to {row['parameter']}: ours {row['sensitivity']:.3g}, Table 5.2 {row['thesis']:.3g} (sign differs{at_thesis})")
         return metrics(outcome)
 
     @classmethod
@@ -154,6 +161,28 @@ def design_record(outcome: SizingOutcome) -> SelectedDesign:
         ),
         modelling_notes=MODELLING_NOTES,
     )
+
+
+def profile_notes(outcome: SizingOutcome) -> dict[str, str]:
+    """The profile's figures, beside the standing note of the profiled variable's comparison row."""
+    profile, settings = outcome.profile, outcome.params.profile
+    if profile is None:
+        return {}
+    symbol = GEOMETRY_SYMBOLS[profile.variable]
+    low, high = profile.near_optimal_interval(settings.near_optimal)
+    text = f"J is within {settings.near_optimal:.1%} of its optimum for {symbol} in [{low:.4g}, {high:.4g}] m (the other variables re-optimised; profile.csv)."
+    reference = profile.reference
+    if reference is not None and reference.solution.feasible:
+        o = reference.solution.outputs
+        z = dict(zip(DESIGN_VARIABLES, reference.solution.z))
+        text += (
+            f" At the thesis' {symbol} = {reference.value:.4g} m, J is {profile.rise(reference):+.3%} above ours, with V_sink "
+            f"{o['sink_mps']:.4f} m/s, m {1000 * o['mass_kg']:.1f} g, b_H {z['htail_span_m']:.4f} m, h_V {z['vtail_height_m']:.4f} m."
+        )
+        for e in outcome.reference_sensitivities or []:
+            if e.output == "sink_mps":
+                text += f" There the sink's sensitivity to {symbol} is {e.value:+.4f} (Table 5.2: {SENSITIVITIES[e.parameter][e.output]:+.3f})."
+    return {symbol: f"{text} {NOTES.get(symbol, '')}".strip()}
 
 
 def feasibility_note(outcome: SizingOutcome) -> str:

@@ -84,14 +84,21 @@ SENSITIVITIES: dict[str, dict[str, float]] = {
     "vtail_height_m": {"sink_mps": 0.038, "mass_kg": 0.019, "roll_time_s": 0.001, "static_margin": -0.621},
 }
 
+# The decision-vector geometry names and their symbols in REFERENCE.
+GEOMETRY_SYMBOLS = {"span_projected_m": "b_y", "chord_m": "c", "tail_arm_m": "l_t", "htail_span_m": "b_H", "vtail_height_m": "h_V"}
+
+
+def thesis_geometry(variable: str) -> float:
+    """The thesis' selected value of one geometry variable (Table 5.1 / E.11)."""
+    return next(row[4] for row in REFERENCE if row[2] == GEOMETRY_SYMBOLS[variable])
+
+
 # Why a figure can differ from the thesis: shown beside a row that is off by more than 5%
 # or fails its check. Each names the modelling assumption responsible.
 NOTES: dict[str, str] = {
-    "c": "The objective is flat in chord: with the thesis params, J rises by less than 0.1% over c = 0.145-0.170 m "
-    "(tails re-optimised); at the thesis' c = 0.1646 m it is 0.03% above our optimum and b_H, h_V then match "
-    "Table 5.1 within 1%. So c* is set by small slope differences between models: the onboard-item stations "
-    "(ours: the manufactured glider's, Tables E.23-E.24, shifted to the Table E.11 CG; the thesis' are not "
-    "published), the roll-inertia model and the tape layout.",
+    "c": "The objective is flat in chord (see the objective profile): c* is set by small slope differences between "
+    "models: the onboard-item stations (ours: the manufactured glider's, Tables E.23-E.24, shifted to the Table E.11 "
+    "CG; the thesis' are not published), the roll-inertia model and the tape layout.",
     "S": "Follows the chord (S = b c).",
     "AR": "Follows the chord (AR = b / c).",
     "x_CG": "Calibrated, not predicted: the body-item stations are shifted so the mass model puts the CG of the "

@@ -1,4 +1,4 @@
-"""The whole chapter-5 workflow as one library call: multistart, robust selection, sensitivities.
+"""The whole chapter-5 workflow as one library call: multistart, robust selection, sensitivities, profile.
 
 ``run_sizing(params)`` needs no pipeline: it returns every intermediate result, and the task
 module only writes them to files.
@@ -15,6 +15,7 @@ from nausicaa.design.analysis import DesignReport, describe
 from nausicaa.design.model import SizingModel
 from nausicaa.design.multistart import MultistartResult, initial_guesses, select_candidates, solve_all
 from nausicaa.design.params import SizingParams
+from nausicaa.design.profile import ObjectiveProfile, objective_profile
 from nausicaa.design.scenarios import RobustAudit, Scenario, audit_candidate, lexicographic_order, sample_scenarios
 from nausicaa.design.sensitivity import SensitivityEntry, sensitivities
 from nausicaa.design.sizing import SizingProblem
@@ -35,6 +36,8 @@ class SizingOutcome:
     audits: list[RobustAudit]  # lexicographic order, selected first
     report: DesignReport
     sensitivities: list[SensitivityEntry]
+    profile: ObjectiveProfile | None = None
+    reference_sensitivities: list[SensitivityEntry] | None = None  # at the profile's reference point
 
     @property
     def selected(self) -> RobustAudit:
@@ -50,8 +53,12 @@ def run_sizing(
     progress: Progress | None = None,
     log: Callable[[str], None] = lambda _: None,
     model: SizingModel | None = None,
+    profile_through: float | None = None,
 ) -> SizingOutcome:
-    """Algorithms E.1–E.3 end to end; pass ``model`` to reuse an already traced model of the same params."""
+    """Algorithms E.1–E.3 end to end, then the objective profile (params.profile) through `profile_through`.
+
+    Pass ``model`` to reuse an already traced model of the same params.
+    """
     bar = (lambda description: (lambda items, total: progress(items, total, description))) if progress else (lambda _: None)
     if model is None or not model.serves(params):
         model = SizingModel(params)
@@ -81,4 +88,12 @@ def run_sizing(
     log(f"selected start {winner.candidate}: {winner.feasible_fraction:.0%} feasible, tail sink {winner.tail_sink_mps:.4f} m/s")
     selected = next(s for s in multistart.retained if s.start == winner.candidate)
     report = describe(selected.z, params)
-    return SizingOutcome(params, multistart, scenarios, ordered, report, sensitivities(selected.z, params, trim))
+    outcome = SizingOutcome(params, multistart, scenarios, ordered, report, sensitivities(selected.z, params, trim))
+    if params.profile.points:
+        outcome.profile = objective_profile(model, selected, params, profile_through, bar(f"profile of J along {params.profile.variable}"))
+        low, high = outcome.profile.near_optimal_interval(params.profile.near_optimal)
+        log(f"J within {params.profile.near_optimal:.1%} of its optimum for {params.profile.variable} in [{low:.4g}, {high:.4g}]")
+        reference = outcome.profile.reference
+        if reference is not None and reference.solution.feasible:
+            outcome.reference_sensitivities = sensitivities(reference.solution.z, params, trim, parameters=(params.profile.variable,))
+    return outcome

@@ -67,4 +67,5 @@ def test_the_smoke_profile_scales_counts_down_and_nothing_else():
     smoke = load_params(SizingParams, ROOT / "params" / "sizing.yaml", "smoke")
     assert smoke.solver.n_starts < thesis.solver.n_starts
     assert smoke.robustness.n_scenarios < thesis.robustness.n_scenarios
-    assert smoke.model_copy(update={"solver": thesis.solver, "robustness": thesis.robustness, "sensitivity": thesis.sensitivity}) == thesis
+    workflow = {"solver": thesis.solver, "robustness": thesis.robustness, "sensitivity": thesis.sensitivity, "profile": thesis.profile}
+    assert smoke.model_copy(update=workflow) == thesis

@@ -32,7 +32,7 @@ def test_the_task_declares_exactly_the_outputs_pipeline_yaml_lists():
     task = Pipeline(ROOT).task("sizing")
     assert task is sizing_task.Sizing
     assert sorted(Pipeline(ROOT).stage("sizing").outputs) == sorted(o.name for o in task.outputs)
-    assert set(task.figures()) == {"robustness_map.png", "three_view.png"}
+    assert set(task.figures()) == {"robustness_map.png", "three_view.png", "objective_profile.png"}
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def stage_folder(outcome, tmp_path_factory):
     folder = tmp_path_factory.mktemp("sizing")
     ctx = RunContext(stage="sizing", out_dir=folder, profile="smoke")
     original = sizing_task.run_sizing
-    sizing_task.run_sizing = lambda params, progress=None, log=None: outcome
+    sizing_task.run_sizing = lambda params, **options: outcome
     try:
         metrics = sizing_task.Sizing().run(outcome.params, {}, ctx)
     finally:
