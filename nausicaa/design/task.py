@@ -72,7 +72,9 @@ class Sizing(Task):
         geometry = geometry_of(list(report.z), params)
         ctx.save_figure("three_view.png", three_view(geometry, report.mass.x_cg_m, report.trim.x_np_m, report.mass.z_cg_m))
         write_csv(ctx.path("profile.csv"), profile_rows(outcome))
-        ctx.save_figure("objective_profile.png", profile_figure(outcome.profile, params.profile.near_optimal) if outcome.profile else empty_figure("no profile (profile.points = 0)"))
+        profile = outcome.profile
+        ctx.save_figure("objective_profile.png", profile_figure(profile, params.profile.near_optimal) if profile
+                        else empty_figure("no profile (profile.points = 0)"))
         for row in comparison:
             if row.passes is False:
                 ctx.log(f"off the thesis: {row.symbol} ours {row.ours:.4g} vs {row.thesis:.4g} ({row.relative_difference:+.1%}): {row.note}")
@@ -90,7 +92,9 @@ class Sizing(Task):
             ("Selected design beside the thesis (Tables 5.1, E.11–E.16)", "comparison.csv",
              ["table", "quantity", "symbol", "unit", "thesis", "ours", "relative_difference", "check", "passes", "note"]),
             ("Normalised sensitivities beside Table 5.2", "sensitivities.csv",
-             ["parameter", "output", "thesis", "sensitivity", "same_sign", "scheme", "step_m", "status"]),
+             ["parameter", "output", "thesis", "sensitivity", "same_sign", "at_thesis_design", "scheme", "step_m", "status"]),
+            ("Objective along the profiled variable, the others re-optimised", "profile.csv",
+             ["chord_m", "reference", "feasible", "objective", "rise", "sink_mps", "mass_kg", "htail_span_m", "vtail_height_m"]),
             ("Retained candidates, lexicographic order", "candidates.csv",
              ["robust_rank", "start", "feasible_fraction", "tail_sink_mps", "objective", "span_projected_m", "chord_m",
               "tail_arm_m", "htail_span_m", "vtail_height_m"]),

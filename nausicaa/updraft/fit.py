@@ -8,8 +8,8 @@ The steps, for each layout in the measurements:
    every plane from a few starts; the setting with the lowest total
    SAE/SAE_best + WRMSE/WRMSE_best is selected (the thesis selects on "total SAE
    and WRMSE", section 4.3.2) and refitted from more starts;
-3. the residual GP's input set (eq. 4.15's polar inputs, or those and the nearest
-   fan's centre), kernel and alpha_scale are chosen by grouped cross-validation,
+3. the residual GP's input set (eq. 4.15's polar inputs, or those with the fan's
+   centre, blended across the boundaries between fans), kernel and alpha_scale are chosen by grouped cross-validation,
    holding out three planes per fold, on validation WRMSE (near ties, within one
    paired standard error, go to the better fit of the training planes: select_gp);
    the chosen GP is then fitted to every plane's harmonic residual;
@@ -37,7 +37,9 @@ from nausicaa.updraft import metrics
 from nausicaa.updraft.annular import FitSettings, Loss, ModelName, RingModel, fit_plane
 from nausicaa.updraft.field import clamp_parameters, full_parameters
 from nausicaa.updraft.fluctuation import FluctuationSettings, assign_sigma, build_profiles
-from nausicaa.updraft.gp import INPUT_SETS, KERNELS, FittedGP, GPInputs, InputSet, KernelName, fit_gp, gp_with_params, input_sets, residual_inputs
+from nausicaa.updraft.gp import (
+    INPUT_SETS, KERNELS, FittedGP, GPInputs, InputSet, KernelName, fit_gp, gp_with_params, input_sets, residual_inputs,
+)
 from nausicaa.updraft.height import HeightInterpolant
 from nausicaa.updraft.measurements import Measurements
 
@@ -142,7 +144,7 @@ class GPSearch(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     inputs: tuple[InputSet, ...] = Field(
-        INPUT_SETS, min_length=1, description="GP input sets: eq. 4.15 polar, or polar and the nearest fan's centre"
+        INPUT_SETS, min_length=1, description="GP input sets: eq. 4.15 polar, or polar with the fan's centre, blended between fans"
     )
     kernels: tuple[KernelName, ...] = Field(KERNELS, min_length=1)
     alpha_scales: tuple[float, ...] = Field((1.0, 1.2), min_length=1)
@@ -391,6 +393,7 @@ def fit_layouts(measurements: Measurements, config: FitConfig, mapper: Mapper = 
             ring = RingModel.named(model, data.centres, harmonic_order(settings, model))
             in_sample[model] = predict_in_sample(data, ring, thetas)
             left_out[model] = predict_left_out(data, ring, thetas)
+        in_sample["gp"] = in_sample["harmonic"] + final[name].predict(residual_inputs(data.xy, data.z_fan, data.centres, inputs))
         left_out["gp"] = left_out["harmonic"] + left_out_gp[name]
         fits[name] = LayoutFit(
             data=data,
@@ -403,7 +406,6 @@ def fit_layouts(measurements: Measurements, config: FitConfig, mapper: Mapper = 
             left_out=left_out,
             search=search_rows[name] + gp_rows[name],
         )
-        in_sample["gp"] = in_sample["harmonic"] + fits[name].gp_residual(data.xy, data.z_fan)
     return fits
 
 
@@ -530,8 +532,8 @@ def select_gp(scores: dict[tuple, CVScore]) -> tuple[tuple, set[tuple]]:
     candidate ties with the best when its excess held-out WRMSE^2, paired block by block
     (fold x held-out plane), is within one standard error of that paired difference; among
     the tied candidates the one that fits its training planes best is taken, since the
-    surrogate's first job is to reproduce the measured planes and cross-validation has
-    already shown it generalises no worse. Returns (choice, tied set).
+    surrogate's first job is to reproduce the measured planes and cross-validation cannot
+    tell it generalises worse. Returns (choice, tied set).
     """
     best = min(scores, key=lambda key: scores[key].wrmse)
     tied = {best}

@@ -15,8 +15,8 @@ from design_support import THESIS_GEOMETRY, THESIS_Z
 
 TABLE_5_1 = {"span_projected_m": 0.750, "chord_m": 0.1646, "tail_arm_m": 0.400, "htail_span_m": 0.3656, "vtail_height_m": 0.1188}
 CHORD_SHORTFALL = (
-    "The objective is flat in chord; our optimum chord is about 5% below the thesis' "
-    "(onboard-item stations and roll-inertia model differ; see NOTES['c'] in nausicaa/design/thesis.py)"
+    "The objective is flat in chord: our optimum chord is about 5% below the thesis', where J is only 0.03% "
+    "higher and our design matches the thesis' within ~1% (test_design_profile.py)"
 )
 
 

@@ -19,7 +19,7 @@ UNSTABLE_SCENARIOS = (
 )
 SINK_CHORD = (
     "Table 5.2 gives +0.001 (the thesis' chord sits on the sink minimum); our optimum chord is ~5% "
-    "smaller, left of that minimum, so dV_sink/dc < 0 there"
+    "smaller, left of that minimum, so dV_sink/dc < 0 there; at the thesis' chord ours is ~0 (test_design_profile.py)"
 )
 
 
