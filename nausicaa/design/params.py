@@ -304,7 +304,7 @@ class Profile(_Frozen):
 
     variable: Literal["span_projected_m", "chord_m", "tail_arm_m", "htail_span_m", "vtail_height_m"] = "chord_m"
     relative_half_width: PositiveFloat = Field(0.10, description="profile over value* (1 -/+ this)")
-    points: int = Field(5, ge=0, le=41, description="evenly spaced values (0: no profile); the reference value is added")
+    points: int = Field(5, ge=0, le=41, description="evenly spaced values (0: no profile), the optimum itself not re-solved; the reference is added")
     near_optimal: PositiveFloat = Field(1e-3, description="relative rise of J that still counts as optimal")
 
 

@@ -48,12 +48,14 @@ class ObjectiveProfile:
 
 
 def profile_values(optimum: float, settings: Profile, bounds: tuple[float, float], reference: float | None) -> list[float]:
-    """Evenly spaced values over optimum (1 -/+ half width), clipped to the bounds, and the reference."""
+    """Evenly spaced values over optimum (1 -/+ half width), clipped to the bounds, and the reference;
+    the optimum itself is not solved again."""
     lo, hi = optimum * (1 - settings.relative_half_width), optimum * (1 + settings.relative_half_width)
     values = list(numpy.linspace(lo, hi, settings.points))
     if reference is not None:
         values.append(reference)
-    return sorted({float(numpy.clip(v, *bounds)) for v in values})
+    clipped = {float(numpy.clip(v, *bounds)) for v in values}
+    return sorted(v for v in clipped if abs(v - optimum) > 1e-9 * abs(optimum))
 
 
 def objective_profile(

@@ -16,9 +16,9 @@ def chord_profile(model, solved, params):
     return objective_profile(model, solved, small, reference=thesis_geometry("chord_m"))
 
 
-def test_profile_values_span_the_optimum_stay_in_bounds_and_pass_through_the_reference():
+def test_profile_values_span_the_optimum_stay_in_bounds_pass_through_the_reference_and_skip_the_optimum():
     values = profile_values(0.16, Profile(points=3, relative_half_width=0.5), (0.10, 0.30), reference=0.1646)
-    assert values == pytest.approx([0.10, 0.16, 0.1646, 0.24])
+    assert values == pytest.approx([0.10, 0.1646, 0.24])
 
 
 def test_every_pinned_solve_holds_its_chord_and_costs_no_less_than_the_optimum(chord_profile):
