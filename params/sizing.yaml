@@ -123,12 +123,15 @@ sensitivity:                 # Algorithm E.3
 # Not in the thesis: J along one geometry variable with the others re-optimised (IPOPT, variable pinned),
 # through the thesis' value of it. Chord is the one geometry variable no bound or active constraint holds
 # at the optimum (b_y and l_t sit on bounds; SM and V_V fix b_H and h_V), so the profile shows how sharply
-# the objective fixes it.
+# the objective fixes it. Profiled designs within near_optimal of J* are candidates of the robust
+# selection beside the multistart's: the objective cannot tell them apart, so robustness decides.
+# step_m is just above the 0.005 m chord tolerance of Table E.4, so each is a distinct geometry.
 profile:
   variable: chord_m
-  relative_half_width: 0.10
-  points: 5
+  step_m: 0.006
+  steps: 3
   near_optimal: 1.0e-3
+  candidates: true
 
 profiles:
   smoke:                     # one start, four scenarios, a two-step ladder: the whole stage in under a minute
@@ -137,4 +140,4 @@ profiles:
       n_scenarios: 4
       families: {mild: 1, harsh: 1, gust: 1, compound: 1}
     sensitivity: {relative_steps: [0.02, 0.01]}
-    profile: {points: 1}
+    profile: {steps: 1}

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -152,9 +154,16 @@ def three_view(geometry: Geometry, x_cg: float, x_np: float, z_cg: float):
     return fig
 
 
-def profile_figure(profile: ObjectiveProfile, tolerance: float, reference_label: str = "thesis"):
-    """J / J* - 1 along the profiled variable, the near-optimal band shaded, optimum and reference marked."""
-    figure, axis = plt.subplots(figsize=(6.0, 3.6), constrained_layout=True)
+def profile_figure(
+    profile: ObjectiveProfile,
+    tolerance: float,
+    reference_label: str = "thesis",
+    selected: float | None = None,
+    feasible_fractions: Sequence[tuple[float, float]] = (),
+):
+    """J / J* - 1 along the profiled variable, the near-optimal band shaded, optimum, reference and the
+    selected design marked; each audited candidate's feasible fraction on the right axis."""
+    figure, axis = plt.subplots(figsize=(6.4, 3.8), constrained_layout=True)
     values = numpy.array([p.value for p in profile.points] + [profile.optimum_value])
     rises = numpy.array([profile.rise(p) for p in profile.points] + [0.0])
     order = numpy.argsort(values)
@@ -164,9 +173,17 @@ def profile_figure(profile: ObjectiveProfile, tolerance: float, reference_label:
     axis.axvline(profile.optimum_value, color="tab:blue", linestyle=":", label="our optimum")
     if profile.reference is not None:
         axis.axvline(profile.reference.value, color="tab:red", linestyle="--", label=reference_label)
+    if selected is not None:
+        axis.axvline(selected, color="black", linestyle="-", linewidth=1.0, label="selected (robust ranking)")
     axis.set_xlabel(profile.variable)
     axis.set_ylabel("rise of J above its optimum (%)")
-    axis.legend(fontsize=8)
+    if feasible_fractions:
+        right = axis.twinx()
+        at, fraction = zip(*sorted(feasible_fractions))
+        right.plot(at, 100 * numpy.array(fraction), "s", color="tab:orange", label="feasible scenarios")
+        right.set_ylabel("feasible scenarios (%)", color="tab:orange")
+        right.legend(fontsize=8, loc="lower right")
+    axis.legend(fontsize=8, loc="upper center")
     return figure
 
 

@@ -36,7 +36,7 @@ def same_geometry(a: numpy.ndarray, b: numpy.ndarray, tolerance_m: tuple[float, 
 
 @dataclass
 class MultistartResult:
-    solutions: list[Solution]
+    solutions: list[Solution]  # every solve offered as a candidate: the multistart's, then the profile's
     duplicate_of: dict[int, int]  # start -> earlier (better) start with the same geometry
     retained: list[Solution]  # unique feasible solutions, best objective first, at most n_keep
 

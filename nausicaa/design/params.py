@@ -300,12 +300,19 @@ class Sensitivity(_Frozen):
 
 
 class Profile(_Frozen):
-    """The objective along one geometry variable, the others re-optimised: how sharply the optimum fixes it."""
+    """The objective along one geometry variable with the others re-optimised, and the designs on it.
+
+    The profile walks `steps` values of `step` each side of the optimum. Its designs within
+    `near_optimal` of J* are ones the nominal objective cannot tell apart; with `candidates` on
+    they join the multistart's in the robust selection (Algorithm E.2), so robustness decides
+    between them.
+    """
 
     variable: Literal["span_projected_m", "chord_m", "tail_arm_m", "htail_span_m", "vtail_height_m"] = "chord_m"
-    relative_half_width: PositiveFloat = Field(0.10, description="profile over value* (1 -/+ this)")
-    points: int = Field(5, ge=0, le=41, description="evenly spaced values (0: no profile), the optimum itself not re-solved; the reference is added")
+    step_m: PositiveFloat = Field(0.006, description="spacing of the profiled values, m")
+    steps: int = Field(3, ge=0, le=20, description="profiled values each side of the optimum (0: no profile)")
     near_optimal: PositiveFloat = Field(1e-3, description="relative rise of J that still counts as optimal")
+    candidates: bool = Field(True, description="near-optimal profiled designs join the robust selection")
 
 
 class SizingParams(StageParams):
@@ -328,3 +335,21 @@ class SizingParams(StageParams):
         if self.solver.n_keep > self.solver.n_starts:
             raise ValueError(f"solver.n_keep {self.solver.n_keep} exceeds solver.n_starts {self.solver.n_starts}")
         return self
+
+    @model_validator(mode="after")
+    def _profile_designs_are_distinct(self) -> "SizingParams":
+        """Profiled designs closer than the Table E.4 tolerance would be one candidate, and the
+        float noise of the pins would decide which."""
+        tolerance = duplicate_tolerance(self.solver, self.profile.variable)
+        if self.profile.candidates and self.profile.steps and self.profile.step_m <= tolerance:
+            raise ValueError(
+                f"profile.step_m {self.profile.step_m} must exceed the de-duplication tolerance of "
+                f"{self.profile.variable}, {tolerance} m (solver.duplicate_tolerance_m), when profile.candidates is on"
+            )
+        return self
+
+
+def duplicate_tolerance(solver: Solver, variable: str) -> float:
+    """The Table E.4 tolerance that applies to one geometry variable: span, chord, or a tail dimension."""
+    span, chord, tail = solver.duplicate_tolerance_m
+    return {"span_projected_m": span, "chord_m": chord}.get(variable, tail)

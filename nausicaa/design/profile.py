@@ -3,14 +3,16 @@
 A design variable that no bound or constraint holds is fixed only by the balance of the
 objective's slopes. When J hardly rises along it, the optimum is ill-determined there:
 small modelling differences move it a long way at almost no cost. The profile measures
-this: J*(v) on a few values of v about the optimum, each a full IPOPT solve with v pinned,
-warm-started from the optimum, and the interval where J stays within a tolerance of J*.
+this: J*(v) at values of v stepped out from the optimum, each a full IPOPT solve with v
+pinned, warm-started from its neighbour nearer the optimum, and the interval where J stays
+within a tolerance of J*. The designs in that interval are the near-optimal candidates the
+robust selection may choose between.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy
 
@@ -46,16 +48,15 @@ class ObjectiveProfile:
     def reference(self) -> ProfilePoint | None:
         return next((p for p in self.points if p.reference), None)
 
+    def candidates(self, tolerance: float) -> list[Solution]:
+        """The stepped designs (the reference is not one) that pass their audit within `tolerance` of J*."""
+        return [p.solution for p in self.points if not p.reference and p.solution.feasible and self.rise(p) <= tolerance]
 
-def profile_values(optimum: float, settings: Profile, bounds: tuple[float, float], reference: float | None) -> list[float]:
-    """Evenly spaced values over optimum (1 -/+ half width), clipped to the bounds, and the reference;
-    the optimum itself is not solved again."""
-    lo, hi = optimum * (1 - settings.relative_half_width), optimum * (1 + settings.relative_half_width)
-    values = list(numpy.linspace(lo, hi, settings.points))
-    if reference is not None:
-        values.append(reference)
-    clipped = {float(numpy.clip(v, *bounds)) for v in values}
-    return sorted(v for v in clipped if abs(v - optimum) > 1e-9 * abs(optimum))
+
+def profile_values(optimum: float, settings: Profile, bounds: tuple[float, float]) -> list[float]:
+    """optimum -/+ k step_m for k = 1..steps, nearest first, inside the bounds."""
+    offsets = [sign * k * settings.step_m for k in range(1, settings.steps + 1) for sign in (-1, 1)]
+    return [optimum + d for d in offsets if bounds[0] <= optimum + d <= bounds[1]]
 
 
 def objective_profile(
@@ -64,17 +65,26 @@ def objective_profile(
     params: SizingParams,
     reference: float | None = None,
     progress: Callable[[Iterable, int], Iterator] | None = None,
+    first_index: int = 0,
 ) -> ObjectiveProfile:
+    """Profile J through `optimum`, and through `reference` when given (a comparison point, never a
+    candidate). Solutions are numbered from `first_index`, after the multistart's."""
     settings = params.profile
     k = DESIGN_VARIABLES.index(settings.variable)
     bound = variable_bounds(params)[k]
-    values = profile_values(float(optimum.z[k]), settings, (bound.lower, bound.upper), reference)
+    stepped = profile_values(float(optimum.z[k]), settings, (bound.lower, bound.upper))
+    values = stepped + ([reference] if reference is not None else [])
     problem = SizingProblem(model, solver=params.solver)
     pin = problem.pin(settings.variable)
+    solved: list[Solution] = [optimum]
     points = []
-    for value in progress(values, len(values)) if progress else values:
+    for index, value in enumerate(progress(values, len(values)) if progress else values, start=first_index):
         pin(value)
-        start = optimum.z.copy()
+        start = min(solved, key=lambda s: abs(s.z[k] - value)).z.copy()
         start[k] = value
-        points.append(ProfilePoint(value, problem.solve(start), reference is not None and value == reference))
+        solution = replace(problem.solve(start, start=index), origin=f"profile {settings.variable}={value:.4g}")
+        if solution.feasible:
+            solved.append(solution)
+        points.append(ProfilePoint(value, solution, reference=index - first_index >= len(stepped)))
+    points.sort(key=lambda p: p.value)
     return ObjectiveProfile(settings.variable, float(optimum.z[k]), optimum.objective, points)

@@ -113,6 +113,7 @@ class TurnRecord(_Record):
 
 class RobustnessRecord(_Record):
     candidate_start: int
+    candidate_origin: str = "multistart"  # or the profile pin that produced the selected design
     n_scenarios: int
     n_feasible: int
     feasible_fraction: float
@@ -126,7 +127,8 @@ class MultistartRecord(_Record):
     n_starts: int
     n_converged: int
     n_feasible: int
-    n_unique: int
+    n_unique: int  # unique feasible multistart optima
+    n_profile_candidates: int = 0  # near-optimal profile designs offered beside them
     n_retained: int
     failures: dict[str, int]
 

@@ -83,6 +83,7 @@ class Solution:
     seconds: float
     outputs: dict[str, float] = field(default_factory=dict)
     audit: list[str] = field(default_factory=list)
+    origin: str = "multistart"  # or the profile pin that produced it, e.g. "profile chord_m=0.1622"
 
     @property
     def feasible(self) -> bool:

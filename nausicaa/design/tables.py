@@ -38,7 +38,7 @@ def multistart_rows(outcome: SizingOutcome) -> list[dict[str, Any]]:
     rows = []
     for s in result.solutions:
         row = {
-            "start": s.start, "status": s.status, "converged": s.converged, "audit_passed": not s.audit,
+            "start": s.start, "origin": s.origin, "status": s.status, "converged": s.converged, "audit_passed": not s.audit,
             "feasible": s.feasible, "iterations": s.iterations, "seconds": round(s.seconds, 3),
             "objective": s.objective, "audit": "; ".join(s.audit),
             "duplicate_of": result.duplicate_of.get(s.start, ""), "retained": s.start in retained,
@@ -51,12 +51,12 @@ def multistart_rows(outcome: SizingOutcome) -> list[dict[str, Any]]:
 
 
 def candidate_rows(outcome: SizingOutcome) -> list[dict[str, Any]]:
-    solutions = {s.start: s for s in outcome.multistart.retained}
     rows = []
     for rank, audit in enumerate(outcome.audits, start=1):
-        z = solutions[audit.candidate].z
+        solution = outcome.solution(audit)
+        z = solution.z
         row = {
-            "robust_rank": rank, "start": audit.candidate, "selected": rank == 1,
+            "robust_rank": rank, "start": audit.candidate, "origin": solution.origin, "selected": rank == 1,
             "feasible_fraction": audit.feasible_fraction, "n_feasible": sum(r.feasible for r in audit.results),
             "tail_sink_mps": audit.tail_sink_mps, "objective": audit.objective,
         }

@@ -33,6 +33,7 @@ MODELLING_NOTES = [
     "Onboard items at the manufactured glider's stations (Tables E.23-E.24), body items shifted by onboard.body_station_shift_m.",
     "Tip deflection: root-fixed cantilever halves under the wing pressure W/S times the local chord; EI from foam, spar and face tape.",
     "Turn and roll entry at 4.0 m/s are reported, not constrained (the thesis' design misses its lateral-acceleration target).",
+    "Candidates: the unique multistart optima and the profile's designs within profile.near_optimal of J*; the robust ranking chooses.",
 ]
 
 
@@ -44,14 +45,14 @@ class Sizing(Task):
     outputs = (
         Output("design.json", schema=SelectedDesign, description="the selected design (Tables 5.1, E.11-E.16)"),
         Output("comparison.csv", description="ours beside the thesis, with relative differences and checks"),
-        Output("multistart.csv", description="every solve: start, status, audit, duplicate, retained"),
-        Output("candidates.csv", description="retained candidates in lexicographic order"),
+        Output("multistart.csv", description="every candidate solve (multistart, then profile): origin, status, audit, duplicate, retained"),
+        Output("candidates.csv", description="retained candidates (multistart optima, near-optimal profile designs), lexicographic order"),
         Output("scenarios.csv", description="every scenario of every retained candidate"),
         Output("sensitivities.csv", description="normalised local sensitivities (5.6), Table 5.2"),
         Output("robustness_map.png", figure=True, description="scenario map of the selected candidate (Fig. 5.1)"),
         Output("three_view.png", figure=True, description="three-view of the selected design"),
-        Output("profile.csv", description="the objective along params.profile.variable, the others re-optimised"),
-        Output("objective_profile.png", figure=True, description="rise of J along the profiled variable, thesis' value marked"),
+        Output("profile.csv", description="the objective along params.profile.variable, the others re-optimised; its near-optimal designs are candidates"),
+        Output("objective_profile.png", figure=True, description="rise of J along the profiled variable, thesis' value, selected design and candidates' feasible fractions"),
     )
 
     def run(self, params: SizingParams, inputs: dict, ctx) -> dict[str, Any]:
@@ -72,9 +73,7 @@ class Sizing(Task):
         geometry = geometry_of(list(report.z), params)
         ctx.save_figure("three_view.png", three_view(geometry, report.mass.x_cg_m, report.trim.x_np_m, report.mass.z_cg_m))
         write_csv(ctx.path("profile.csv"), profile_rows(outcome))
-        profile = outcome.profile
-        ctx.save_figure("objective_profile.png", profile_figure(profile, params.profile.near_optimal) if profile
-                        else empty_figure("no profile (profile.points = 0)"))
+        ctx.save_figure("objective_profile.png", objective_profile_figure(outcome))
         for row in comparison:
             if row.passes is False:
                 ctx.log(f"off the thesis: {row.symbol} ours {row.ours:.4g} vs {row.thesis:.4g} ({row.relative_difference:+.1%}): {row.note}")
@@ -96,7 +95,7 @@ class Sizing(Task):
             ("Objective along the profiled variable, the others re-optimised", "profile.csv",
              ["chord_m", "reference", "feasible", "objective", "rise", "sink_mps", "mass_kg", "htail_span_m", "vtail_height_m"]),
             ("Retained candidates, lexicographic order", "candidates.csv",
-             ["robust_rank", "start", "feasible_fraction", "tail_sink_mps", "objective", "span_projected_m", "chord_m",
+             ["robust_rank", "start", "origin", "feasible_fraction", "tail_sink_mps", "objective", "span_projected_m", "chord_m",
               "tail_arm_m", "htail_span_m", "vtail_height_m"]),
         ]
         return "\n".join(_html_table(title, artefact.file(name), columns) for title, name, columns in sections)
@@ -130,8 +129,9 @@ def design_record(outcome: SizingOutcome) -> SelectedDesign:
     r, selected, ms = outcome.report, outcome.selected, outcome.multistart
     feasible = [x for x in selected.results if x.feasible]
     trimmed = [x for x in selected.results if x.trimmed]
+    starts = [s for s in ms.solutions if s.origin == "multistart"]
     failures: dict[str, int] = {}
-    for s in ms.solutions:
+    for s in starts:
         if not s.feasible:
             key = s.status if not s.converged else "audit: " + s.audit[0]
             failures[key] = failures.get(key, 0) + 1
@@ -147,6 +147,7 @@ def design_record(outcome: SizingOutcome) -> SelectedDesign:
         turn=r.turn,
         robustness=RobustnessRecord(
             candidate_start=selected.candidate,
+            candidate_origin=outcome.solution(selected).origin,
             n_scenarios=len(selected.results),
             n_feasible=len(feasible),
             feasible_fraction=selected.feasible_fraction,
@@ -156,10 +157,11 @@ def design_record(outcome: SizingOutcome) -> SelectedDesign:
             min_static_margin=min((x.metric("static_margin") for x in trimmed), default=-1.0),
         ),
         multistart=MultistartRecord(
-            n_starts=len(ms.solutions),
-            n_converged=sum(s.converged for s in ms.solutions),
-            n_feasible=sum(s.feasible for s in ms.solutions),
-            n_unique=sum(s.feasible for s in ms.solutions) - len(ms.duplicate_of),
+            n_starts=len(starts),
+            n_converged=sum(s.converged for s in starts),
+            n_feasible=sum(s.feasible for s in starts),
+            n_unique=sum(s.feasible and s.start not in ms.duplicate_of for s in starts),
+            n_profile_candidates=len(ms.solutions) - len(starts),
             n_retained=len(ms.retained),
             failures=failures,
         ),
@@ -167,26 +169,52 @@ def design_record(outcome: SizingOutcome) -> SelectedDesign:
     )
 
 
+def objective_profile_figure(outcome: SizingOutcome):
+    """The profile with the selected design and each audited candidate's feasible fraction."""
+    profile = outcome.profile
+    if profile is None:
+        return empty_figure("no profile (profile.steps = 0)")
+    k = DESIGN_VARIABLES.index(profile.variable)
+    fractions = [(float(outcome.solution(a).z[k]), a.feasible_fraction) for a in outcome.audits]
+    return profile_figure(profile, outcome.params.profile.near_optimal, selected=float(outcome.report.z[k]), feasible_fractions=fractions)
+
+
 def profile_notes(outcome: SizingOutcome) -> dict[str, str]:
-    """The profile's figures, beside the standing note of the profiled variable's comparison row."""
+    """What the profile and the selection among its designs say, for the profiled variable's comparison row."""
     profile, settings = outcome.profile, outcome.params.profile
     if profile is None:
         return {}
     symbol = GEOMETRY_SYMBOLS[profile.variable]
     low, high = profile.near_optimal_interval(settings.near_optimal)
-    text = f"J is within {settings.near_optimal:.1%} of its optimum for {symbol} in [{low:.4g}, {high:.4g}] m (the other variables re-optimised; profile.csv)."
+    parts = [f"J is within {settings.near_optimal:.1%} of its optimum for {symbol} in [{low:.4g}, {high:.4g}] m (the other variables re-optimised; profile.csv)."]
+    parts.append(selection_note(outcome, symbol))
     reference = profile.reference
     if reference is not None and reference.solution.feasible:
         o = reference.solution.outputs
         z = dict(zip(DESIGN_VARIABLES, reference.solution.z))
-        text += (
-            f" At the thesis' {symbol} = {reference.value:.4g} m, J is {profile.rise(reference):+.3%} above ours, with V_sink "
+        parts.append(
+            f"At the thesis' {symbol} = {reference.value:.4g} m, J is {profile.rise(reference):+.3%} above the optimum, with V_sink "
             f"{o['sink_mps']:.4f} m/s, m {1000 * o['mass_kg']:.1f} g, b_H {z['htail_span_m']:.4f} m, h_V {z['vtail_height_m']:.4f} m."
         )
         for e in outcome.reference_sensitivities or []:
             if e.output == "sink_mps":
-                text += f" There the sink's sensitivity to {symbol} is {e.value:+.4f} (Table 5.2: {SENSITIVITIES[e.parameter][e.output]:+.3f})."
-    return {symbol: f"{text} {NOTES.get(symbol, '')}".strip()}
+                parts.append(f"There the sink's sensitivity to {symbol} is {e.value:+.4f} (Table 5.2: {SENSITIVITIES[e.parameter][e.output]:+.3f}).")
+    return {symbol: " ".join(p for p in parts if p)}
+
+
+def selection_note(outcome: SizingOutcome, symbol: str) -> str:
+    """Why the selected design is not the best optimum, when it is not."""
+    chosen = outcome.solution(outcome.selected)
+    optima = [a for a in outcome.audits if outcome.solution(a).origin == "multistart"]
+    if chosen.origin == "multistart" or not optima:
+        return ""
+    best = min(optima, key=lambda a: a.objective)
+    value = chosen.z[DESIGN_VARIABLES.index(outcome.params.profile.variable)]
+    return (
+        f"The robust ranking (Algorithm E.2) chose the profiled design {symbol} = {value:.4g} m, "
+        f"{outcome.selected.feasible_fraction:.0%} of scenarios feasible and tail sink {outcome.selected.tail_sink_mps:.4f} m/s, "
+        f"over the optimum's {best.feasible_fraction:.0%} and {best.tail_sink_mps:.4f} m/s, at J {chosen.objective / best.objective - 1:+.3%}."
+    )
 
 
 def feasibility_note(outcome: SizingOutcome) -> str:
@@ -194,7 +222,7 @@ def feasibility_note(outcome: SizingOutcome) -> str:
     if not counts:
         return ""
     parts = ", ".join(f"{reason} ({count})" for reason, count in sorted(counts.items(), key=lambda kv: -kv[1]))
-    return f"Scenarios fail on: {parts}. Feasibility uses flight limits (nausicaa/design/scenarios.py)."
+    return f"Scenarios fail on: {parts}."
 
 
 def _html_table(title: str, path, columns: list[str]) -> str:

@@ -187,9 +187,10 @@ def our_values(report: DesignReport, tail_sink: float, feasible_fraction: float)
 
 
 def compare(report: DesignReport, tail_sink: float, feasible_fraction: float, notes: dict[str, str] | None = None) -> list[ComparisonRow]:
-    """Ours beside the thesis, row by row; ``notes`` add to or replace the standing NOTES."""
+    """Ours beside the thesis, row by row. ``notes`` are this run's computed notes, shown on their
+    rows always; a standing NOTES entry is added where the figure is off."""
     ours = our_values(report, tail_sink, feasible_fraction)
-    notes = {**NOTES, **(notes or {})}
+    notes = notes or {}
     rows = []
     for table, quantity, symbol, unit, thesis, check in REFERENCE:
         value = ours[symbol]
@@ -201,6 +202,7 @@ def compare(report: DesignReport, tail_sink: float, feasible_fraction: float, no
         else:
             passes = None
         off = passes is False or (math.isfinite(rel) and abs(rel) > 0.05)
-        note = notes.get(symbol, "") if off or symbol == "x_CG" else ""
+        standing = NOTES.get(symbol, "") if off or symbol == "x_CG" else ""
+        note = " ".join(n for n in (notes.get(symbol, ""), standing) if n)
         rows.append(ComparisonRow(table, quantity, symbol, unit, thesis, value, rel, check, passes, note))
     return rows

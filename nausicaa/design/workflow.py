@@ -1,4 +1,4 @@
-"""The whole chapter-5 workflow as one library call: multistart, robust selection, sensitivities, profile.
+"""The whole chapter-5 workflow as one library call: multistart, profile, robust selection, sensitivities.
 
 ``run_sizing(params)`` needs no pipeline: it returns every intermediate result, and the task
 module only writes them to files.
@@ -18,7 +18,7 @@ from nausicaa.design.params import SizingParams
 from nausicaa.design.profile import ObjectiveProfile, objective_profile
 from nausicaa.design.scenarios import RobustAudit, Scenario, audit_candidate, lexicographic_order, sample_scenarios
 from nausicaa.design.sensitivity import SensitivityEntry, sensitivities
-from nausicaa.design.sizing import SizingProblem
+from nausicaa.design.sizing import Solution, SizingProblem
 from nausicaa.design.trim import TrimSolver
 
 Progress = Callable[[Iterable, int, str], Iterator]
@@ -29,19 +29,29 @@ class NoFeasibleDesign(NausicaaError):
 
 
 @dataclass
-class SizingOutcome:
-    params: SizingParams
+class RobustSelection:
+    """Algorithm E.2's outcome: the candidate pool, the scenarios, each retained candidate's audit."""
+
     multistart: MultistartResult
     scenarios: list[Scenario]
     audits: list[RobustAudit]  # lexicographic order, selected first
-    report: DesignReport
-    sensitivities: list[SensitivityEntry]
-    profile: ObjectiveProfile | None = None
-    reference_sensitivities: list[SensitivityEntry] | None = None  # at the profile's reference point
 
     @property
     def selected(self) -> RobustAudit:
         return self.audits[0]
+
+    def solution(self, audit: RobustAudit) -> Solution:
+        """The retained candidate an audit belongs to."""
+        return next(s for s in self.multistart.retained if s.start == audit.candidate)
+
+
+@dataclass
+class SizingOutcome(RobustSelection):
+    params: SizingParams
+    report: DesignReport  # the selected design
+    sensitivities: list[SensitivityEntry]
+    profile: ObjectiveProfile | None = None
+    reference_sensitivities: list[SensitivityEntry] | None = None  # at the profile's reference point
 
     def failure_counts(self) -> dict[str, int]:
         """How often each flight limit failed across the selected candidate's scenarios."""
@@ -55,7 +65,9 @@ def run_sizing(
     model: SizingModel | None = None,
     profile_through: float | None = None,
 ) -> SizingOutcome:
-    """Algorithms E.1–E.3 end to end, then the objective profile (params.profile) through `profile_through`.
+    """Algorithm E.1 from every start, the objective profile (params.profile) about the best
+    optimum and through `profile_through`, the robust selection of Algorithm E.2 among the unique
+    optima and the profile's near-optimal designs, then the sensitivities of Algorithm E.3.
 
     Pass ``model`` to reuse an already traced model of the same params.
     """
@@ -65,35 +77,55 @@ def run_sizing(
     problem = SizingProblem(model, solver=params.solver)
 
     solutions = solve_all(problem, initial_guesses(params), bar("multistart solves"))
-    multistart = select_candidates(solutions, params)
-    log(
-        f"multistart: {len(solutions)} starts, {sum(s.converged for s in solutions)} converged, "
-        f"{sum(s.feasible for s in solutions)} pass the audit, {len(multistart.retained)} unique retained"
+    best = best_solution(solutions)
+    log(f"multistart: {len(solutions)} starts, {sum(s.converged for s in solutions)} converged, {sum(s.feasible for s in solutions)} pass the audit")
+    profile = None
+    if params.profile.steps:
+        profile = objective_profile(model, best, params, profile_through, bar(f"profile of J along {params.profile.variable}"), first_index=len(solutions))
+        low, high = profile.near_optimal_interval(params.profile.near_optimal)
+        log(f"J within {params.profile.near_optimal:.1%} of its optimum for {params.profile.variable} in [{low:.4g}, {high:.4g}]")
+    trim = TrimSolver(model)
+    selection = robust_selection(trim, solutions, profile, params, bar)
+    chosen = selection.solution(selection.selected)
+    log(f"{len(selection.multistart.retained)} unique candidates, {sum(s.origin != 'multistart' for s in selection.multistart.retained)} "
+        f"of them from the profile; selected {chosen.origin} start {chosen.start}: {selection.selected.feasible_fraction:.0%} feasible, "
+        f"tail sink {selection.selected.tail_sink_mps:.4f} m/s, J {chosen.objective / best.objective - 1:+.3%} above the best optimum")
+    outcome = SizingOutcome(
+        selection.multistart, selection.scenarios, selection.audits, params, describe(chosen.z, params),
+        sensitivities(chosen.z, params, trim), profile,
     )
-    if not multistart.retained:
+    reference = profile.reference if profile else None
+    if reference is not None and reference.solution.feasible:
+        outcome.reference_sensitivities = sensitivities(reference.solution.z, params, trim, parameters=(params.profile.variable,))
+    return outcome
+
+
+def robust_selection(
+    trim: TrimSolver,
+    solutions: list[Solution],
+    profile: ObjectiveProfile | None,
+    params: SizingParams,
+    bar: Callable[[str], Callable | None] = lambda _: None,
+) -> RobustSelection:
+    """Algorithm E.2, lines 8–16: de-duplicate the feasible optima and (params.profile.candidates)
+    the profile's near-optimal designs, keep the best n_keep, audit each under the scenarios, rank."""
+    near_optimal = profile.candidates(params.profile.near_optimal) if profile and params.profile.candidates else []
+    multistart = select_candidates(solutions + near_optimal, params)
+    scenarios = sample_scenarios(params.robustness)
+    audits = [
+        audit_candidate(trim, s.start, s.z, s.objective, scenarios, params, bar(f"scenarios, candidate {s.start}"))
+        for s in multistart.retained
+    ]
+    return RobustSelection(multistart, scenarios, lexicographic_order(audits, params.robustness))
+
+
+def best_solution(solutions: list[Solution]) -> Solution:
+    """The lowest-objective solve that converged and passed its audit (Algorithm E.2, lines 4–7)."""
+    feasible = [s for s in solutions if s.feasible]
+    if not feasible:
         statuses = Counter(s.status for s in solutions)
         raise NoFeasibleDesign(
             f"sizing: none of the {len(solutions)} starts gave a feasible design (IPOPT statuses: {dict(statuses)}); "
             "see solver.max_iterations and the bounds in params/sizing.yaml"
         )
-
-    scenarios = sample_scenarios(params.robustness)
-    trim = TrimSolver(model)
-    audits = [
-        audit_candidate(trim, s.start, s.z, s.objective, scenarios, params, bar(f"scenarios, candidate {s.start}"))
-        for s in multistart.retained
-    ]
-    ordered = lexicographic_order(audits, params.robustness)
-    winner = ordered[0]
-    log(f"selected start {winner.candidate}: {winner.feasible_fraction:.0%} feasible, tail sink {winner.tail_sink_mps:.4f} m/s")
-    selected = next(s for s in multistart.retained if s.start == winner.candidate)
-    report = describe(selected.z, params)
-    outcome = SizingOutcome(params, multistart, scenarios, ordered, report, sensitivities(selected.z, params, trim))
-    if params.profile.points:
-        outcome.profile = objective_profile(model, selected, params, profile_through, bar(f"profile of J along {params.profile.variable}"))
-        low, high = outcome.profile.near_optimal_interval(params.profile.near_optimal)
-        log(f"J within {params.profile.near_optimal:.1%} of its optimum for {params.profile.variable} in [{low:.4g}, {high:.4g}]")
-        reference = outcome.profile.reference
-        if reference is not None and reference.solution.feasible:
-            outcome.reference_sensitivities = sensitivities(reference.solution.z, params, trim, parameters=(params.profile.variable,))
-    return outcome
+    return min(feasible, key=lambda s: s.objective)

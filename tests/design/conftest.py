@@ -1,7 +1,8 @@
-"""Shared, expensive fixtures of the sizing tests: one traced model, one trim solver, one solve.
+"""Shared, expensive fixtures of the sizing tests: one traced model, one trim solver, one solve,
+the thesis-scale chord profile and the robust selection among its designs.
 
-Tracing the AeroSandbox model into CasADi takes ~15 s and one IPOPT solve ~25 s, so they are
-built once per session and shared.
+Tracing the AeroSandbox model into CasADi takes ~15 s, one IPOPT solve ~25 s, the profile ~1 min
+and the 100-scenario audits of its candidates ~1.5 min, so they are built once per session.
 """
 
 from __future__ import annotations
@@ -46,3 +47,34 @@ def solved(problem, params):
     from nausicaa.design.multistart import initial_guesses
 
     return problem.solve(initial_guesses(params)[0], start=0)
+
+
+@pytest.fixture(scope="session")
+def chord_profile(model, solved, params):
+    """The thesis-scale profile of J along the chord about the nominal optimum, through the thesis' chord."""
+    from nausicaa.design.profile import objective_profile
+    from nausicaa.design.thesis import thesis_geometry
+
+    return objective_profile(model, solved, params, reference=thesis_geometry("chord_m"), first_index=1)
+
+
+@pytest.fixture(scope="session")
+def selection(trim, solved, chord_profile, params):
+    """Algorithm E.2 at thesis scale (100 scenarios) over the optimum and the profile's near-optimal designs."""
+    from nausicaa.design.workflow import robust_selection
+
+    return robust_selection(trim, [solved], chord_profile, params)
+
+
+@pytest.fixture(scope="session")
+def selected(selection):
+    """The selected candidate's solution."""
+    return selection.solution(selection.selected)
+
+
+@pytest.fixture(scope="session")
+def selected_sensitivities(selected, params, trim):
+    """Algorithm E.3 at the selected design, as Table 5.2 is."""
+    from nausicaa.design.sensitivity import sensitivities
+
+    return sensitivities(selected.z, params, trim)

@@ -11,13 +11,8 @@ from nausicaa.design.multistart import initial_guesses, select_candidates
 from nausicaa.design.params import Solver
 from nausicaa.design.workflow import NoFeasibleDesign, run_sizing
 
-from design_support import THESIS_GEOMETRY, THESIS_Z
+from design_support import TABLE_5_1, THESIS_GEOMETRY, THESIS_Z
 
-TABLE_5_1 = {"span_projected_m": 0.750, "chord_m": 0.1646, "tail_arm_m": 0.400, "htail_span_m": 0.3656, "vtail_height_m": 0.1188}
-CHORD_SHORTFALL = (
-    "The objective is flat in chord: our optimum chord is about 5% below the thesis', where J is only 0.03% "
-    "higher and our design matches the thesis' within ~1% (test_design_profile.py)"
-)
 
 
 def test_traced_model_gives_the_plain_evaluation(model, params):
@@ -56,11 +51,9 @@ def test_the_nominal_solve_converges_and_passes_its_audit(solved):
     assert solved.objective == pytest.approx(2.166, rel=0.01)  # Table E.14
 
 
-@pytest.mark.parametrize(
-    "name",
-    [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=CHORD_SHORTFALL)) if n == "chord_m" else n for n in TABLE_5_1],
-)
-def test_the_optimum_geometry_is_within_5_percent_of_table_5_1(solved, name):
+@pytest.mark.parametrize("name", [n for n in TABLE_5_1 if n != "chord_m"])
+def test_the_optimum_geometry_that_bounds_and_constraints_hold_is_within_5_percent_of_table_5_1(solved, name):
+    """The chord is held by neither, and J is flat along it: the robust ranking sets it (test_design_profile.py)."""
     value = solved.z[DESIGN_VARIABLES.index(name)]
     assert value == pytest.approx(TABLE_5_1[name], rel=0.05)
 

@@ -50,6 +50,13 @@ def test_retained_candidates_cannot_exceed_the_starts(tmp_path):
         load_params(SizingParams, path)
 
 
+def test_profiled_candidates_closer_than_the_table_E4_chord_tolerance_are_refused(tmp_path):
+    path = write_params(tmp_path, {"profile": {"step_m": 0.004}})
+    with pytest.raises(ParamsError, match=r"profile.step_m 0.004 must exceed the de-duplication tolerance of chord_m, 0.005 m"):
+        load_params(SizingParams, path)
+    assert load_params(SizingParams, write_params(tmp_path, {"profile": {"step_m": 0.004, "candidates": False}})).profile.step_m == 0.004
+
+
 def test_unknown_fields_are_refused(tmp_path):
     path = write_params(tmp_path, {"mission": {"speed_kph": 23.4}})
     with pytest.raises(ParamsError, match="mission.speed_kph: unknown field"):

@@ -13,19 +13,9 @@ from nausicaa.design.scenarios import FAMILIES, audit_candidate, sample_scenario
 from nausicaa.design.sensitivity import OUTPUTS, sensitivities
 from nausicaa.design.thesis import SENSITIVITIES
 
-UNSTABLE_SCENARIOS = (
-    "3 of 100 scenarios (aft CG shift ~+0.055 MAC with a positive wing-incidence bias) lose static stability: "
-    "AeroBuildup/NeuralFoil's neutral point on NACA 0002 at Re 7e4 moves forward as alpha falls"
-)
-SINK_CHORD = (
-    "Table 5.2 gives +0.001 (the thesis' chord sits on the sink minimum); our optimum chord is ~5% "
-    "smaller, left of that minimum, so dV_sink/dc < 0 there; at the thesis' chord ours is ~0 (test_design_profile.py)"
-)
-
-
 @pytest.fixture(scope="module")
-def table(solved, params, trim):
-    return {(e.parameter, e.output): e for e in sensitivities(solved.z, params, trim)}
+def table(selected_sensitivities):
+    return {(e.parameter, e.output): e for e in selected_sensitivities}
 
 
 def test_eight_scenarios_two_per_family_all_trim_and_are_audited(solved, params, trim):
@@ -57,19 +47,15 @@ def test_all_100_thesis_scenarios_of_the_optimum_are_evaluated_and_the_fraction_
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=UNSTABLE_SCENARIOS)
-def test_every_one_of_the_100_scenarios_stays_feasible_as_in_fig_5_1(thesis_scale_audit):
-    assert thesis_scale_audit.feasible_fraction == 1.0
+def test_the_nominal_optimum_alone_loses_static_stability_in_a_few_aft_cg_scenarios(thesis_scale_audit):
+    """Why the selection needs more than one candidate: AeroBuildup/NeuralFoil's neutral point on NACA 0002
+    at Re 7e4 moves forward as alpha falls, and an aft CG with a nose-down incidence bias crosses it."""
+    failed = [r for r in thesis_scale_audit.results if not r.feasible]
+    assert 0 < len(failed) <= 5
+    assert all(r.failures == ["statically unstable"] for r in failed)
 
 
-@pytest.mark.parametrize(
-    "parameter, output",
-    [
-        pytest.param(p, q, marks=pytest.mark.xfail(strict=True, reason=SINK_CHORD)) if (p, q) == ("chord_m", "sink_mps") else (p, q)
-        for p in GEOMETRY_VARIABLES
-        for q in OUTPUTS
-    ],
-)
+@pytest.mark.parametrize("parameter, output", [(p, q) for p in GEOMETRY_VARIABLES for q in OUTPUTS])
 def test_sensitivities_have_the_signs_of_table_5_2(table, parameter, output):
     entry = table[(parameter, output)]
     assert entry.status == "stable"

@@ -13,11 +13,8 @@ from nausicaa.core.runner import Runner
 from nausicaa.core.task import RunContext
 from nausicaa.design import task as sizing_task
 from nausicaa.design.analysis import describe
-from nausicaa.design.multistart import select_candidates
-from nausicaa.design.params import Families, Sensitivity
-from nausicaa.design.scenarios import audit_candidate, sample_scenarios
 from nausicaa.design.schema import SelectedDesign
-from nausicaa.design.sensitivity import sensitivities
+from nausicaa.design.thesis import compare
 from nausicaa.design.workflow import SizingOutcome
 
 from design_support import ROOT
@@ -36,13 +33,12 @@ def test_the_task_declares_exactly_the_outputs_pipeline_yaml_lists():
 
 
 @pytest.fixture(scope="module")
-def outcome(solved, params, trim):
-    small = params.model_copy(update={
-        "robustness": params.robustness.model_copy(update={"n_scenarios": 4, "families": Families(mild=1, harsh=1, gust=1, compound=1)}),
-        "sensitivity": Sensitivity(relative_steps=(0.02, 0.01)),
-    })
-    audit = audit_candidate(trim, solved.start, solved.z, solved.objective, sample_scenarios(small.robustness), small)
-    return SizingOutcome(small, select_candidates([solved], small), [], [audit], describe(solved.z, small), sensitivities(solved.z, small, trim))
+def outcome(selection, selected, selected_sensitivities, chord_profile, params):
+    """The thesis-scale selection over the optimum and the chord profile's near-optimal designs."""
+    return SizingOutcome(
+        selection.multistart, selection.scenarios, selection.audits, params, describe(selected.z, params),
+        selected_sensitivities, chord_profile,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -91,10 +87,25 @@ def test_the_comparison_lists_every_thesis_figure_with_its_relative_difference(s
             assert row["note"], f"{row['symbol']} is off without a named modelling assumption"
 
 
-def test_an_off_figure_is_logged_with_its_modelling_assumption(stage_folder):
-    _, metrics, ctx = stage_folder
-    if abs(metrics["chord_m"] / 0.1646 - 1) > 0.05:
-        assert any(line.startswith("off the thesis: c ") and "flat in chord" in line for line in ctx.log_lines)
+def test_the_chord_row_says_why_the_robust_ranking_chose_a_near_optimal_design(stage_folder):
+    folder, _, ctx = stage_folder
+    with open(folder / "comparison.csv", newline="") as handle:
+        chord = next(row for row in csv.DictReader(handle) if row["symbol"] == "c")
+    assert chord["passes"] == "true"
+    assert "J is within 0.1% of its optimum for c in" in chord["note"]
+    assert "The robust ranking (Algorithm E.2) chose the profiled design c = " in chord["note"]
+    with open(folder / "candidates.csv", newline="") as handle:
+        origins = [row["origin"] for row in csv.DictReader(handle)]
+    assert origins[0].startswith("profile chord_m=") and "multistart" in origins
+    design = SelectedDesign.model_validate_json((folder / "design.json").read_text())
+    assert design.robustness.candidate_origin == origins[0] and design.multistart.n_profile_candidates == len(origins) - 1
+
+
+def test_a_figure_off_its_check_carries_its_modelling_assumption(solved, params):
+    """The nominal optimum alone, chord 5% short of the thesis': the row fails and names the cause."""
+    rows = {row.symbol: row for row in compare(describe(solved.z, params), tail_sink=0.8, feasible_fraction=0.97)}
+    assert rows["c"].passes is False and "flat in chord" in rows["c"].note
+    assert rows["b_y"].passes is True and rows["b_y"].note == ""
 
 
 def test_the_report_section_shows_ours_beside_the_thesis(stage_folder):
