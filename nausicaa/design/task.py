@@ -22,7 +22,7 @@ from nausicaa.design.tables import (
     sensitivity_rows,
     write_csv,
 )
-from nausicaa.design.thesis import GEOMETRY_SYMBOLS, NOTES, SENSITIVITIES, compare, thesis_geometry
+from nausicaa.design.thesis import GEOMETRY_SYMBOLS, SENSITIVITIES, compare, thesis_geometry
 from nausicaa.design.workflow import SizingOutcome, run_sizing
 
 FRAME = "AeroSandbox geometry axes: origin at the wing root leading edge on the boom centreline; x aft, y starboard, z up (m)"

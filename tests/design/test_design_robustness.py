@@ -1,4 +1,4 @@
-"""Uncertainty scenarios of the optimum (Algorithm E.2) and its sensitivities against Table 5.2 (Algorithm E.3)."""
+"""Uncertainty scenarios (Algorithm E.2) and the selected design's sensitivities against Table 5.2 (Algorithm E.3)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 from nausicaa.design.model import GEOMETRY_VARIABLES
 from nausicaa.design.params import Families
 from nausicaa.design.scenarios import FAMILIES, audit_candidate, sample_scenarios
-from nausicaa.design.sensitivity import OUTPUTS, sensitivities
+from nausicaa.design.sensitivity import OUTPUTS
 from nausicaa.design.thesis import SENSITIVITIES
 
 @pytest.fixture(scope="module")
