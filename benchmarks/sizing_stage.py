@@ -5,7 +5,7 @@ the traced CasADi model against plain AeroSandbox evaluation, and the Newton tri
 IPOPT solve. Usage:
 
     .venv/bin/python benchmarks/sizing_stage.py            # smoke profile + components (~2 min)
-    .venv/bin/python benchmarks/sizing_stage.py --thesis   # adds the thesis-scale stage (~15-30 min)
+    .venv/bin/python benchmarks/sizing_stage.py --thesis   # adds the thesis-scale stage (~7 min)
 """
 
 from __future__ import annotations
@@ -74,13 +74,24 @@ def components(params: SizingParams) -> None:
 
 
 def solve_times(folder: Path) -> list[float]:
+    """Seconds of each multistart solve (the profile's candidate solves are listed after them)."""
     with open(folder / "multistart.csv", newline="") as handle:
-        return [float(row["seconds"]) for row in csv.DictReader(handle)]
+        return [float(row["seconds"]) for row in csv.DictReader(handle) if row["origin"] == "multistart"]
+
+
+def audited_candidates(folder: Path) -> int:
+    with open(folder / "candidates.csv", newline="") as handle:
+        return sum(1 for _ in csv.DictReader(handle))
+
+
+def design_line(metrics: dict) -> str:
+    return (f"b_y {metrics['span_projected_m']:.4f} c {metrics['chord_m']:.4f} l_t {metrics['tail_arm_m']:.4f} "
+            f"b_H {metrics['htail_span_m']:.4f} h_V {metrics['vtail_height_m']:.4f} sink {metrics['sink_mps']:.4f}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--thesis", action="store_true", help="also run the thesis-scale stage (30 starts, 10 x 100 scenarios)")
+    parser.add_argument("--thesis", action="store_true", help="also run the thesis-scale stage (30 starts, up to 10 candidates x 100 scenarios)")
     args = parser.parse_args()
     print(f"cores: {os.cpu_count()}, load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     params = load_params(SizingParams, ROOT / "params" / "sizing.yaml", "thesis")
@@ -89,13 +100,13 @@ def main() -> None:
     seconds, metrics, folder = run_stage("smoke")
     solves = solve_times(folder)
     print(f"smoke stage wall time:                 {seconds:8.1f} s   (target <= 60 s; {len(solves)} start, solve {solves[0]:.1f} s)")
-    print(f"  smoke design: b_y {metrics['span_projected_m']:.4f} c {metrics['chord_m']:.4f} l_t {metrics['tail_arm_m']:.4f} "
-          f"b_H {metrics['htail_span_m']:.4f} h_V {metrics['vtail_height_m']:.4f} sink {metrics['sink_mps']:.4f}")
+    print(f"  smoke design: {design_line(metrics)}")
     if args.thesis:
         seconds, metrics, folder = run_stage("thesis")
         solves = solve_times(folder)
         print(f"thesis stage wall time:                {seconds:8.1f} s   ({len(solves)} starts, median solve {statistics.median(solves):.1f} s, "
-              f"feasible fraction {metrics['feasible_fraction']:.2f})")
+              f"{audited_candidates(folder)} candidates x 100 scenarios, feasible fraction {metrics['feasible_fraction']:.2f})")
+        print(f"  thesis design: {design_line(metrics)}")
     print(f"load average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
