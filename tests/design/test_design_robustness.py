@@ -35,21 +35,21 @@ def test_eight_scenarios_two_per_family_all_trim_and_are_audited(solved, params,
 
 
 @pytest.fixture(scope="module")
-def thesis_scale_audit(solved, params, trim):
-    return audit_candidate(trim, solved.start, solved.z, solved.objective, sample_scenarios(params.robustness), params)
+def thesis_scale_audit(selection, solved):
+    """The nominal optimum's audit under the 100 thesis scenarios, from the thesis-scale selection."""
+    return next(a for a in selection.audits if a.candidate == solved.start)
 
 
-@pytest.mark.slow
 def test_all_100_thesis_scenarios_of_the_optimum_are_evaluated_and_the_fraction_reported(thesis_scale_audit):
     assert len(thesis_scale_audit.results) == 100 and all(r.outputs for r in thesis_scale_audit.results)
     assert all(r.trimmed for r in thesis_scale_audit.results)
     assert 0.0 <= thesis_scale_audit.feasible_fraction <= 1.0
 
 
-@pytest.mark.slow
 def test_the_nominal_optimum_alone_loses_static_stability_in_a_few_aft_cg_scenarios(thesis_scale_audit):
     """Why the selection needs more than one candidate: AeroBuildup/NeuralFoil's neutral point on NACA 0002
-    at Re 7e4 moves forward as alpha falls, and an aft CG with a nose-down incidence bias crosses it."""
+    at Re 7e4 moves forward as alpha falls, and an aft CG with a positive wing-incidence bias (the wing
+    trims at a lower alpha) crosses it."""
     failed = [r for r in thesis_scale_audit.results if not r.feasible]
     assert 0 < len(failed) <= 5
     assert all(r.failures == ["statically unstable"] for r in failed)
