@@ -302,7 +302,7 @@ class Sensitivity(_Frozen):
 class Profile(_Frozen):
     """The objective along one geometry variable with the others re-optimised, and the designs on it.
 
-    The profile walks `steps` values of `step` each side of the optimum. Its designs within
+    The profile walks `steps` values `step_m` apart each side of the optimum. Its designs within
     `near_optimal` of J* are ones the nominal objective cannot tell apart; with `candidates` on
     they join the multistart's in the robust selection (Algorithm E.2), so robustness decides
     between them.
