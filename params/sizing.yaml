@@ -92,6 +92,7 @@ solver:                      # Table E.4
   duplicate_tolerance_m: [0.010, 0.005, 0.010]
   active_set_tolerance: 1.0e-3
   constraint_tolerance: 1.0e-5
+  workers: 2                 # not in the thesis: processes for the solves and audits; results do not depend on it
 
 robustness:                  # Tables E.5-E.6, Algorithm E.2
   n_scenarios: 100
@@ -134,10 +135,10 @@ profile:
   candidates: true
 
 profiles:
-  smoke:                     # one start, four scenarios, a two-step ladder: the whole stage in under a minute
+  smoke:                     # one start, four scenarios, a two-step ladder, no profile: the whole stage in under a minute
     solver: {n_starts: 1, n_keep: 1}
     robustness:
       n_scenarios: 4
       families: {mild: 1, harsh: 1, gust: 1, compound: 1}
     sensitivity: {relative_steps: [0.02, 0.01]}
-    profile: {steps: 1}
+    profile: {steps: 0}      # the profile's three pinned solves would take ~12 s of the minute

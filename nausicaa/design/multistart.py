@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy
 
+from nausicaa.core.parallel import inherited_map, labelled
 from nausicaa.design.params import SizingParams
 from nausicaa.design.sizing import Solution, SizingProblem, variable_bounds
 
@@ -49,11 +50,15 @@ def solve_all(
     problem: SizingProblem,
     guesses: numpy.ndarray,
     progress: Callable[[Iterable, int], Iterator] | None = None,
+    workers: int = 1,
 ) -> list[Solution]:
-    """One solve per guess; a failed solve is kept, with its status and audit, not raised."""
-    indexed = list(enumerate(guesses))
-    iterator = progress(indexed, len(indexed)) if progress else indexed
-    return [problem.solve(guess, start=index) for index, guess in iterator]
+    """One solve per guess, over `workers` processes; a failed solve is kept, with its status and audit, not raised."""
+    return inherited_map(_solve_start, problem, list(enumerate(guesses)), workers, labelled(progress))
+
+
+def _solve_start(problem: SizingProblem, job: tuple[int, numpy.ndarray]) -> Solution:
+    index, guess = job
+    return problem.solve(guess, start=index)
 
 
 def select_candidates(solutions: list[Solution], params: SizingParams) -> MultistartResult:

@@ -237,6 +237,7 @@ class Solver(_Frozen):
     )
     active_set_tolerance: PositiveFloat = 1e-3
     constraint_tolerance: PositiveFloat = Field(1e-5, description="post-solve audit: largest allowed relative violation")
+    workers: PositiveInt = Field(2, description="processes for the multistart solves and the candidates' audits (1: serial)")
 
 
 class Perturbations(_Frozen):

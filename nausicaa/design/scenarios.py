@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy
 
+from nausicaa.core.parallel import inherited_map, labelled
 from nausicaa.design.model import NOMINAL, PERTURBATIONS
 from nausicaa.design.params import Robustness, SizingParams
 from nausicaa.design.trim import TrimSolver
@@ -131,18 +132,28 @@ class RobustAudit:
         return float(numpy.mean(sinks[:count]))
 
 
-def audit_candidate(
+def audit_candidates(
     trim: TrimSolver,
-    candidate: int,
-    design_z: numpy.ndarray,
-    objective: float,
+    candidates: list[tuple[int, numpy.ndarray, float]],
     scenarios: list[Scenario],
     params: SizingParams,
     progress: Callable[[Iterable, int], Iterator] | None = None,
-) -> RobustAudit:
-    iterator = progress(scenarios, len(scenarios)) if progress else scenarios
-    results = [evaluate_scenario(trim, design_z, scenario, params) for scenario in iterator]
-    return RobustAudit(candidate, objective, results, params.robustness.tail_fraction)
+    workers: int = 1,
+) -> list[RobustAudit]:
+    """R_i for each (start, z, objective), every (candidate, scenario) pair a job over `workers` processes."""
+    jobs = [(z, scenario) for _, z, _ in candidates for scenario in scenarios]
+    results = inherited_map(_evaluate_job, (trim, params), jobs, workers, labelled(progress))
+    n = len(scenarios)
+    return [
+        RobustAudit(start, objective, results[k * n:(k + 1) * n], params.robustness.tail_fraction)
+        for k, (start, _, objective) in enumerate(candidates)
+    ]
+
+
+def _evaluate_job(state: tuple[TrimSolver, SizingParams], job: tuple[numpy.ndarray, Scenario]) -> ScenarioResult:
+    trim, params = state
+    design_z, scenario = job
+    return evaluate_scenario(trim, design_z, scenario, params)
 
 
 def lexicographic_order(audits: list[RobustAudit], robustness: Robustness) -> list[RobustAudit]:

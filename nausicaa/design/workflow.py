@@ -16,7 +16,7 @@ from nausicaa.design.model import SizingModel
 from nausicaa.design.multistart import MultistartResult, initial_guesses, select_candidates, solve_all
 from nausicaa.design.params import SizingParams
 from nausicaa.design.profile import ObjectiveProfile, objective_profile
-from nausicaa.design.scenarios import RobustAudit, Scenario, audit_candidate, lexicographic_order, sample_scenarios
+from nausicaa.design.scenarios import RobustAudit, Scenario, audit_candidates, lexicographic_order, sample_scenarios
 from nausicaa.design.sensitivity import SensitivityEntry, sensitivities
 from nausicaa.design.sizing import Solution, SizingProblem
 from nausicaa.design.trim import TrimSolver
@@ -76,7 +76,7 @@ def run_sizing(
         model = SizingModel(params)
     problem = SizingProblem(model, solver=params.solver)
 
-    solutions = solve_all(problem, initial_guesses(params), bar("multistart solves"))
+    solutions = solve_all(problem, initial_guesses(params), bar("multistart solves"), params.solver.workers)
     best = best_solution(solutions)
     log(f"multistart: {len(solutions)} starts, {sum(s.converged for s in solutions)} converged, {sum(s.feasible for s in solutions)} pass the audit")
     profile = None
@@ -112,10 +112,9 @@ def robust_selection(
     near_optimal = profile.candidates(params.profile.near_optimal) if profile and params.profile.candidates else []
     multistart = select_candidates(solutions + near_optimal, params)
     scenarios = sample_scenarios(params.robustness)
-    audits = [
-        audit_candidate(trim, s.start, s.z, s.objective, scenarios, params, bar(f"scenarios, candidate {s.start}"))
-        for s in multistart.retained
-    ]
+    candidates = [(s.start, s.z, s.objective) for s in multistart.retained]
+    bar_text = f"scenarios of {len(candidates)} candidate{'s' if len(candidates) > 1 else ''}"
+    audits = audit_candidates(trim, candidates, scenarios, params, bar(bar_text), params.solver.workers)
     return RobustSelection(multistart, scenarios, lexicographic_order(audits, params.robustness))
 
 

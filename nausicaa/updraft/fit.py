@@ -24,15 +24,12 @@ every job is a pure function of its arguments, so results do not depend on it.
 from __future__ import annotations
 
 import itertools
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
-from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from nausicaa.core.parallel import Mapper, serial_map
 from nausicaa.updraft import metrics
 from nausicaa.updraft.annular import FitSettings, Loss, ModelName, RingModel, fit_plane
 from nausicaa.updraft.field import clamp_parameters, full_parameters
@@ -45,35 +42,6 @@ from nausicaa.updraft.measurements import Measurements
 
 PARAMETRIC: tuple[ModelName, ...] = ("plume", "annular", "harmonic")
 MODELS = (*PARAMETRIC, "gp")
-
-Mapper = Callable[[Callable[[Any], Any], Sequence[Any], str], list[Any]]
-
-
-def serial_map(function: Callable[[Any], Any], jobs: Sequence[Any], description: str = "") -> list[Any]:
-    return [function(job) for job in jobs]
-
-
-def _one_blas_thread() -> None:
-    # Two workers on a 2-core machine: each keeps to one BLAS thread.
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(1)
-
-
-def pool_map(workers: int, progress: Callable[..., Iterable[Any]] | None = None) -> Mapper:
-    """A mapper over a pool of `workers` processes (serial for one), optionally wrapped in a progress bar."""
-
-    def mapper(function, jobs, description=""):
-        if workers <= 1:
-            results = (function(job) for job in jobs)
-            return list(progress(results, total=len(jobs), description=description) if progress else results)
-        context = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(workers, mp_context=context, initializer=_one_blas_thread) as pool:
-            results = pool.map(function, jobs)
-            return list(progress(results, total=len(jobs), description=description) if progress else results)
-
-    return mapper
-
 
 # -- configuration ----------------------------------------------------------------------------
 

@@ -9,10 +9,11 @@ from typing import Any, ClassVar
 from pydantic import Field
 
 from nausicaa.core import Output, Task
+from nausicaa.core.parallel import pool_map
 from nausicaa.core.params import StageParams
 from nausicaa.lab.task import Measurements
 from nausicaa.updraft.figures import errors_figure, fluctuation_figure, maps_figure
-from nausicaa.updraft.fit import MODELS, FitConfig, GPSearch, LayoutFit, ParametricSearch, fit_layouts, pool_map
+from nausicaa.updraft.fit import MODELS, FitConfig, GPSearch, LayoutFit, ParametricSearch, fit_layouts
 from nausicaa.updraft.fluctuation import FluctuationSettings
 from nausicaa.updraft.measurements import GRID_FILE, read_measurements
 from nausicaa.updraft.reference import TABLE_4_1

@@ -9,7 +9,7 @@ import pytest
 
 from nausicaa.design.model import GEOMETRY_VARIABLES
 from nausicaa.design.params import Families
-from nausicaa.design.scenarios import FAMILIES, audit_candidate, sample_scenarios
+from nausicaa.design.scenarios import FAMILIES, audit_candidates, sample_scenarios
 from nausicaa.design.sensitivity import OUTPUTS
 from nausicaa.design.thesis import SENSITIVITIES
 
@@ -21,7 +21,7 @@ def table(selected_sensitivities):
 def test_eight_scenarios_two_per_family_all_trim_and_are_audited(solved, params, trim):
     robustness = params.robustness.model_copy(update={"n_scenarios": 8, "families": Families(mild=2, harsh=2, gust=2, compound=2)})
     scenarios = sample_scenarios(robustness)
-    audit = audit_candidate(trim, solved.start, solved.z, solved.objective, scenarios, params)
+    audit, = audit_candidates(trim, [(solved.start, solved.z, solved.objective)], scenarios, params, workers=2)
     assert [r.scenario.family for r in audit.results] == [f for f in FAMILIES for _ in range(2)]
     assert all(r.trimmed for r in audit.results)
     gust_results = [r for r in audit.results if r.scenario.family == "gust"]

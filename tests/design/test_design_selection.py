@@ -8,7 +8,7 @@ import numpy
 import pytest
 
 from nausicaa.design.model import NOMINAL, PERTURBATIONS
-from nausicaa.design.multistart import initial_guesses, same_geometry, select_candidates
+from nausicaa.design.multistart import initial_guesses, same_geometry, select_candidates, solve_all
 from nausicaa.design.params import Robustness, SizingParams, Solver
 from nausicaa.design.scenarios import RobustAudit, Scenario, ScenarioResult, lexicographic_order, sample_scenarios
 from nausicaa.design.sensitivity import select_step, scheme_for
@@ -29,6 +29,24 @@ def test_initial_guesses_are_seeded_inside_table_E1_bounds_with_neutral_surfaces
         assert numpy.all((bound.lower <= column) & (column <= bound.upper))
     assert numpy.all(guesses[:, 1:4] == 0.0)
     assert len(numpy.unique(guesses[:, 5])) == 30
+
+
+class RecordingProblem:
+    """Stands in for a SizingProblem: a CasADi Opti cannot be pickled, and neither can this."""
+
+    def __init__(self):
+        self.unpicklable = lambda: None
+
+    def solve(self, guess, start):
+        return solution(start, guess[4:9], objective=float(guess[5]))
+
+
+def test_the_multistart_over_two_processes_returns_every_start_in_order(params):
+    guesses = initial_guesses(params)
+    serial = solve_all(RecordingProblem(), guesses, workers=1)
+    forked = solve_all(RecordingProblem(), guesses, workers=2)
+    assert [s.start for s in forked] == list(range(len(guesses)))
+    assert [s.objective for s in forked] == [s.objective for s in serial] == list(guesses[:, 5])
 
 
 def test_geometries_within_the_table_E4_tolerances_count_as_one_candidate():
